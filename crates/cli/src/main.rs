@@ -1,0 +1,2 @@
+//! The `ambkit` command-line interface.
+fn main() {}
