@@ -111,8 +111,11 @@ mod tests {
             }
         }
         let off = |m: &Mat<f64>| -> f64 {
-            (0..3).flat_map(|i| (0..3).map(move |j| (i, j))).filter(|(i, j)| i != j)
-                .map(|(i, j)| m[(i, j)].abs()).fold(0.0, f64::max)
+            (0..3)
+                .flat_map(|i| (0..3).map(move |j| (i, j)))
+                .filter(|(i, j)| i != j)
+                .map(|(i, j)| m[(i, j)].abs())
+                .fold(0.0, f64::max)
         };
         assert!(off(&bal.balanced) < 1e-3 * off(&a));
     }

@@ -1,1 +1,380 @@
-//! (placeholder: being written)
+//! Eigenvalues, eigenvectors and the EIGS table of spec 8.9 and Table 8.3.
+//!
+//! Every routine balances first (spec 8.9 step 1, [`crate::balance`]), then runs
+//! faer's real Hessenberg + multishift QR eigensolver. Balancing is an exact
+//! diagonal similarity, so eigenvalues are unchanged and eigenvectors are mapped
+//! back with the same scaling.
+
+use faer::Mat;
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{self, ComputeEigenvectors};
+use num_complex::Complex64;
+
+use crate::balance::balance;
+use crate::error::{LtiError, Result};
+use crate::state_space::check_finite;
+
+/// The parallelism used for dense eigen decompositions.
+///
+/// Sequential: the workspace builds faer without its `rayon` feature, and on the
+/// 2-core reference machine two threads gained little for n <= 800 (see the
+/// benchmark notes in `benches/eig_dense.rs`).
+const PAR: faer::Par = faer::Par::Seq;
+
+/// The eigenvalues of a real square matrix, in the order the QR algorithm
+/// delivers them; complex conjugate pairs are adjacent.
+///
+/// Balances first (spec 8.9 step 1). Errors on a non-square or non-finite matrix
+/// and when the QR iteration fails to converge; never returns NaN.
+///
+/// Cost: about 10 n^3 flops.
+pub fn eigenvalues(a: &Mat<f64>) -> Result<Vec<Complex64>> {
+    let raw = real_evd(a, false)?;
+    Ok(raw
+        .re
+        .iter()
+        .zip(&raw.im)
+        .map(|(&r, &i)| Complex64::new(r, i))
+        .collect())
+}
+
+/// Eigenvalues and right eigenvectors of a real square matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EigenDecomposition {
+    /// Eigenvalues, conjugate pairs adjacent.
+    pub values: Vec<Complex64>,
+    /// Right eigenvectors as columns (`A v_k = lambda_k v_k`), each of unit 2-norm;
+    /// the columns of a conjugate pair are conjugates of each other.
+    pub vectors: Mat<Complex64>,
+}
+
+/// Eigenvalues and right eigenvectors, balanced first (spec 8.9 step 1).
+///
+/// For a defective or nearly defective matrix the eigenvectors are (nearly)
+/// parallel and the matrix of them is ill conditioned; they still satisfy
+/// `|A v - lambda v| <= tol |A| |v|` column by column.
+///
+/// Cost: about 25 n^3 flops (Hessenberg QR with Schur vectors, then back substitution).
+pub fn eigen(a: &Mat<f64>) -> Result<EigenDecomposition> {
+    let real = real_eigen(a)?;
+    let n = real.re.len();
+    let u = &real.vectors;
+    let mut vectors = Mat::<Complex64>::zeros(n, n);
+    let mut values = Vec::with_capacity(n);
+    let mut j = 0;
+    while j < n {
+        if real.im[j] == 0.0 || j + 1 == n {
+            values.push(Complex64::new(real.re[j], 0.0));
+            for i in 0..n {
+                vectors[(i, j)] = Complex64::new(u[(i, j)], 0.0);
+            }
+            j += 1;
+        } else {
+            values.push(Complex64::new(real.re[j], real.im[j]));
+            values.push(Complex64::new(real.re[j], -real.im[j]));
+            for i in 0..n {
+                vectors[(i, j)] = Complex64::new(u[(i, j)], u[(i, j + 1)]);
+                vectors[(i, j + 1)] = Complex64::new(u[(i, j)], -u[(i, j + 1)]);
+            }
+            j += 2;
+        }
+    }
+    for j in 0..n {
+        let norm = (0..n)
+            .map(|i| vectors[(i, j)].norm_sqr())
+            .sum::<f64>()
+            .sqrt();
+        if norm > 0.0 {
+            for i in 0..n {
+                vectors[(i, j)] /= norm;
+            }
+        }
+    }
+    Ok(EigenDecomposition { values, vectors })
+}
+
+/// A real eigen decomposition in LAPACK's real layout, for the nearly modal form of
+/// spec 8.11.1: for a pair `re[j] +- i im[j]` (`im[j+1] = -im[j] != 0`)
+/// columns `j, j+1` of `vectors` hold the real and imaginary part of the
+/// eigenvector of `re[j] + i im[j]`; for a real eigenvalue `im[j] = 0`.
+#[derive(Debug, Clone)]
+pub(crate) struct RealEigen {
+    pub(crate) re: Vec<f64>,
+    pub(crate) im: Vec<f64>,
+    pub(crate) vectors: Mat<f64>,
+}
+
+/// Balancing plus the real eigensolver, eigenvectors in the real layout.
+pub(crate) fn real_eigen(a: &Mat<f64>) -> Result<RealEigen> {
+    let (mut real, scale) = real_eigen_balanced(a)?;
+    // A = D Ab D^-1, so an eigenvector of A is D times one of Ab.
+    let n = scale.len();
+    for j in 0..n {
+        for (i, &d) in scale.iter().enumerate() {
+            real.vectors[(i, j)] *= d;
+        }
+    }
+    Ok(real)
+}
+
+/// Like [`real_eigen`], but the vectors are those of the balanced matrix
+/// `D^-1 A D`, returned with `scale = diag(D)`: the basis the modal form is built in.
+pub(crate) fn real_eigen_balanced(a: &Mat<f64>) -> Result<(RealEigen, Vec<f64>)> {
+    let raw = real_evd(a, true)?;
+    let n = raw.re.len();
+    let vectors = raw.vectors.unwrap_or_else(|| Mat::zeros(n, n));
+    Ok((
+        RealEigen {
+            re: raw.re,
+            im: raw.im,
+            vectors,
+        },
+        raw.scale,
+    ))
+}
+
+/// One real eigenvalue row of an [`EigenTable`] (spec Table 8.3, "Real eigenvalues").
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RealMode {
+    /// The eigenvalue `sigma`, 1/s: the mode evolves as `e^{sigma t}`.
+    #[serde(rename = "exponent_per_s")]
+    pub exponent: f64,
+    /// `tau = -1/sigma`, s, so the mode evolves as `e^{-t/tau}`.
+    ///
+    /// Positive for a decaying (stable) mode; negative for a growing (unstable)
+    /// one, where `|tau|` is the e-folding growth time; `None` (JSON `null`) for
+    /// a zero exponent, whose time constant is infinite.
+    #[serde(rename = "time_constant_s")]
+    pub time_constant: Option<f64>,
+    /// True when `sigma < 0` (a zero exponent is not stable).
+    pub stable: bool,
+}
+
+/// One complex-pair row of an [`EigenTable`] (spec Table 8.3, "Complex eigenvalues").
+///
+/// The pair `sigma +- j omega_d` is listed once, by its member with positive
+/// imaginary part.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ComplexMode {
+    /// Real part `sigma`, 1/s.
+    #[serde(rename = "real_per_s")]
+    pub real: f64,
+    /// Imaginary part `omega_d > 0`, the damped natural frequency in rad/s.
+    #[serde(rename = "imaginary_rad_per_s")]
+    pub imaginary: f64,
+    /// Logarithmic decrement `-2 pi sigma / omega_d` (positive when stable).
+    pub log_dec: f64,
+    /// Damped natural frequency `omega_d / (2 pi)`, Hz.
+    #[serde(rename = "frequency_Hz")]
+    pub frequency: f64,
+    /// The same frequency in cycles per minute, `60 Hz`.
+    #[serde(rename = "frequency_cpm")]
+    pub cpm: f64,
+    /// True when `sigma < 0`.
+    pub stable: bool,
+}
+
+/// The EIGS table of spec Table 8.3: the eigenvalues of a continuous-time `A`
+/// split into real ones and complex pairs, with stability per entry and overall.
+///
+/// Row order: real eigenvalues by decreasing exponent (the least stable, or the
+/// slowest decaying, first); complex pairs by increasing frequency (mode order),
+/// ties by decreasing real part.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EigenTable {
+    /// Real eigenvalues.
+    pub real: Vec<RealMode>,
+    /// Complex pairs, each listed once.
+    pub complex: Vec<ComplexMode>,
+    /// True when every eigenvalue has a strictly negative real part.
+    pub stable: bool,
+}
+
+impl EigenTable {
+    /// The table of the eigenvalues of `a` (balanced, as [`eigenvalues`]).
+    ///
+    /// Cost: that of [`eigenvalues`], about 10 n^3 flops.
+    pub fn from_matrix(a: &Mat<f64>) -> Result<Self> {
+        Self::from_eigenvalues(&eigenvalues(a)?)
+    }
+
+    /// The table of a given set of eigenvalues of a real matrix.
+    ///
+    /// An eigenvalue with a zero imaginary part is real; one with a positive
+    /// imaginary part stands for its pair, and negative imaginary parts (the
+    /// conjugates) are skipped. Errors on a non-finite value.
+    pub fn from_eigenvalues(values: &[Complex64]) -> Result<Self> {
+        let mut real = Vec::new();
+        let mut complex = Vec::new();
+        for (k, v) in values.iter().enumerate() {
+            if !(v.re.is_finite() && v.im.is_finite()) {
+                return Err(LtiError::NonFinite {
+                    name: "eigenvalues",
+                    row: k,
+                    col: 0,
+                    value: v.re + v.im,
+                });
+            }
+            if v.im == 0.0 {
+                let sigma = v.re;
+                let time_constant = (sigma != 0.0).then(|| -1.0 / sigma);
+                real.push(RealMode {
+                    exponent: sigma,
+                    time_constant,
+                    stable: sigma < 0.0,
+                });
+            } else if v.im > 0.0 {
+                let (sigma, wd) = (v.re, v.im);
+                let frequency = wd / (2.0 * std::f64::consts::PI);
+                complex.push(ComplexMode {
+                    real: sigma,
+                    imaginary: wd,
+                    log_dec: -2.0 * std::f64::consts::PI * sigma / wd,
+                    frequency,
+                    cpm: 60.0 * frequency,
+                    stable: sigma < 0.0,
+                });
+            }
+        }
+        real.sort_by(|a, b| b.exponent.total_cmp(&a.exponent));
+        complex.sort_by(|a, b| {
+            a.imaginary
+                .total_cmp(&b.imaginary)
+                .then(b.real.total_cmp(&a.real))
+        });
+        let stable = real.iter().all(|r| r.stable) && complex.iter().all(|c| c.stable);
+        Ok(Self {
+            real,
+            complex,
+            stable,
+        })
+    }
+}
+
+/// The outcome of [`real_evd`]: eigenvalues, and when requested the eigenvectors
+/// of the *balanced* matrix `D^-1 A D` in the real layout, with `D = diag(scale)`.
+struct RawEvd {
+    re: Vec<f64>,
+    im: Vec<f64>,
+    vectors: Option<Mat<f64>>,
+    scale: Vec<f64>,
+}
+
+/// Balancing plus faer's real eigensolver (Hessenberg reduction, multishift QR,
+/// back substitution for the vectors).
+fn real_evd(a: &Mat<f64>, vectors: bool) -> Result<RawEvd> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(LtiError::Dimension {
+            name: "A",
+            rows: n,
+            cols: a.ncols(),
+            expected: "square".into(),
+        });
+    }
+    check_finite("A", a)?;
+    if n == 0 {
+        return Ok(RawEvd {
+            re: Vec::new(),
+            im: Vec::new(),
+            vectors: vectors.then(|| Mat::zeros(0, 0)),
+            scale: Vec::new(),
+        });
+    }
+    let bal = balance(a);
+    let mut s_re = Diag::<f64>::zeros(n);
+    let mut s_im = Diag::<f64>::zeros(n);
+    let want = if vectors {
+        ComputeEigenvectors::Yes
+    } else {
+        ComputeEigenvectors::No
+    };
+    let mut u = if vectors {
+        Mat::<f64>::zeros(n, n)
+    } else {
+        Mat::<f64>::zeros(0, 0)
+    };
+    let mut mem = MemBuffer::new(evd::evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        want,
+        PAR,
+        evd_params(vectors),
+    ));
+    evd::evd_real(
+        bal.balanced.as_ref(),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        None,
+        if vectors { Some(u.as_mut()) } else { None },
+        PAR,
+        MemStack::new(&mut mem),
+        evd_params(vectors),
+    )
+    .map_err(|_| no_convergence_n(n))?;
+    let re: Vec<f64> = (0..n).map(|i| s_re[i]).collect();
+    let im: Vec<f64> = (0..n).map(|i| s_im[i]).collect();
+    // faer does not report QR non-convergence; unconverged values come back non-finite.
+    if re.iter().chain(&im).any(|x| !x.is_finite()) {
+        return Err(no_convergence_n(n));
+    }
+    if vectors && (0..n).any(|j| (0..n).any(|i| !u[(i, j)].is_finite())) {
+        return Err(no_convergence_n(n));
+    }
+    Ok(RawEvd {
+        re,
+        im,
+        vectors: vectors.then_some(u),
+        scale: bal.scale,
+    })
+}
+
+/// Shifts per multishift QR sweep for eigenvalues without vectors.
+///
+/// faer's defaults below 150 and from 3000 on; in between fewer shifts than its
+/// defaults (32 / 64), which on the 2-core AVX-512 reference machine made the
+/// eigenvalue-only QR about 15 % faster at n = 400 and 800 (measured against the
+/// defaults, interleaved runs). With eigenvectors the defaults were as fast or
+/// faster, so they are kept there.
+extern "C" fn values_only_shift_count(n: usize, _active: usize) -> usize {
+    match n {
+        0..30 => 2,
+        30..60 => 4,
+        60..150 => 12,
+        150..590 => 12,
+        590..3000 => 32,
+        3000..6000 => 128,
+        _ => 256,
+    }
+}
+
+/// Aggressive-early-deflation window matching [`values_only_shift_count`].
+extern "C" fn values_only_deflation_window(n: usize, _active: usize) -> usize {
+    match n {
+        0..30 => 2,
+        30..60 => 4,
+        60..150 => 10,
+        150..590 => 18,
+        590..3000 => 64,
+        3000..6000 => 192,
+        _ => 384,
+    }
+}
+
+fn evd_params(vectors: bool) -> faer::Spec<evd::EvdParams, f64> {
+    let mut params: faer::Spec<evd::EvdParams, f64> = Default::default();
+    if !vectors {
+        params.config.schur.recommended_shift_count = values_only_shift_count;
+        params.config.schur.recommended_deflation_window = values_only_deflation_window;
+    }
+    params
+}
+
+fn no_convergence_n(n: usize) -> LtiError {
+    // faer's QR iteration budget is 30 sweeps per active row, at least 300.
+    LtiError::NoConvergence {
+        algorithm: "Hessenberg QR eigenvalue iteration",
+        iterations: 30 * n.max(10),
+    }
+}

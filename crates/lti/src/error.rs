@@ -71,7 +71,9 @@ pub enum LtiError {
         valid: String,
     },
     /// Something that needs a SISO system got a MIMO one.
-    #[error("{operation} needs a single-input single-output system, got {inputs} inputs and {outputs} outputs")]
+    #[error(
+        "{operation} needs a single-input single-output system, got {inputs} inputs and {outputs} outputs"
+    )]
     NotSiso {
         /// The operation requested.
         operation: &'static str,

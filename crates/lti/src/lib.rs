@@ -10,7 +10,7 @@
 //!   connection by names), [`discretize`] (Tustin forms of spec 7.22, zero-order
 //!   hold), [`difference_equation`] (spec 7.18), [`balance`] (Parlett-Reinsch),
 //!   [`eigen`] (eigenvalues and the EIGS table of spec Table 8.3), [`freqresp`]
-//!   (Hessenberg and modal methods), [`zeros`], [`margins`] (gain/phase margins,
+//!   (Hessenberg and modal methods) and [`bode`], [`zeros`], [`margins`] (gain/phase margins,
 //!   sensitivity), [`time_response`] (step, impulse, sampled input), [`lqr`].
 //!
 //! It depends on no other ambkit crate and never does I/O or printing.
@@ -25,6 +25,7 @@
 #![deny(missing_docs)]
 
 pub mod balance;
+pub mod bode;
 pub mod difference_equation;
 pub mod discretize;
 pub mod eigen;

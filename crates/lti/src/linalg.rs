@@ -1,7 +1,7 @@
 //! Small dense linear-algebra helpers on top of faer, shared by the modules of this crate.
 
-use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::Mat;
+use faer::linalg::solvers::{PartialPivLu, Solve};
 use num_complex::Complex64;
 
 use crate::error::{LtiError, Result};
@@ -22,7 +22,10 @@ pub fn solve(a: &Mat<f64>, b: &Mat<f64>, what: &str) -> Result<Mat<f64>> {
     let lu = PartialPivLu::new(a.as_ref());
     let rcond = pivot_ratio((0..a.nrows()).map(|i| lu.U()[(i, i)].abs()));
     if a.nrows() > 0 && rcond <= singular_threshold(a.nrows()) {
-        return Err(LtiError::Singular { what: what.to_string(), rcond });
+        return Err(LtiError::Singular {
+            what: what.to_string(),
+            rcond,
+        });
     }
     Ok(lu.solve(b))
 }
@@ -32,7 +35,10 @@ pub fn solve_complex(a: &Mat<Complex64>, b: &Mat<Complex64>, what: &str) -> Resu
     let lu = PartialPivLu::new(a.as_ref());
     let rcond = pivot_ratio((0..a.nrows()).map(|i| lu.U()[(i, i)].norm()));
     if a.nrows() > 0 && rcond <= singular_threshold(a.nrows()) {
-        return Err(LtiError::Singular { what: what.to_string(), rcond });
+        return Err(LtiError::Singular {
+            what: what.to_string(),
+            rcond,
+        });
     }
     Ok(lu.solve(b))
 }
@@ -43,7 +49,11 @@ fn pivot_ratio(pivots: impl Iterator<Item = f64>) -> f64 {
         lo = lo.min(p);
         hi = hi.max(p);
     }
-    if hi == 0.0 || !lo.is_finite() { 0.0 } else { lo / hi }
+    if hi == 0.0 || !lo.is_finite() {
+        0.0
+    } else {
+        lo / hi
+    }
 }
 
 /// The real matrix `m` as a complex one.

@@ -41,7 +41,9 @@ impl SignalNames {
                 )));
             }
             if let Some(dup) = first_duplicate(list) {
-                return Err(LtiError::Invalid(format!("{kind} name {dup:?} is used twice")));
+                return Err(LtiError::Invalid(format!(
+                    "{kind} name {dup:?} is used twice"
+                )));
             }
         }
         Ok(())
@@ -65,5 +67,7 @@ pub fn numbered(prefix: &str, count: usize) -> Vec<String> {
 
 fn first_duplicate(list: &[String]) -> Option<&str> {
     let mut seen = std::collections::HashSet::new();
-    list.iter().find(|n| !seen.insert(n.as_str())).map(String::as_str)
+    list.iter()
+        .find(|n| !seen.insert(n.as_str()))
+        .map(String::as_str)
 }

@@ -72,7 +72,11 @@ impl StateSpace {
         }
         let p = c.nrows();
         if d.nrows() != p || d.ncols() != m {
-            return Err(dim("D", &d, format!("{p}x{m} (outputs of C x inputs of B)")));
+            return Err(dim(
+                "D",
+                &d,
+                format!("{p}x{m} (outputs of C x inputs of B)"),
+            ));
         }
         for (name, mat) in [("A", &a), ("B", &b), ("C", &c), ("D", &d)] {
             check_finite(name, mat)?;
@@ -87,7 +91,14 @@ impl StateSpace {
             }
         }
         names.check(m, p, n)?;
-        Ok(Self { a, b, c, d, names, timebase })
+        Ok(Self {
+            a,
+            b,
+            c,
+            d,
+            names,
+            timebase,
+        })
     }
 
     /// A system with only a dynamics matrix: no inputs, no outputs.
@@ -157,7 +168,16 @@ impl StateSpace {
     }
 
     /// Splits into `(A, B, C, D, names, timebase)`.
-    pub fn into_parts(self) -> (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>, SignalNames, Timebase) {
+    pub fn into_parts(
+        self,
+    ) -> (
+        Mat<f64>,
+        Mat<f64>,
+        Mat<f64>,
+        Mat<f64>,
+        SignalNames,
+        Timebase,
+    ) {
         (self.a, self.b, self.c, self.d, self.names, self.timebase)
     }
 
@@ -179,7 +199,12 @@ impl StateSpace {
 }
 
 fn dim(name: &'static str, m: &Mat<f64>, expected: String) -> LtiError {
-    LtiError::Dimension { name, rows: m.nrows(), cols: m.ncols(), expected }
+    LtiError::Dimension {
+        name,
+        rows: m.nrows(),
+        cols: m.ncols(),
+        expected,
+    }
 }
 
 /// Errors on the first NaN or infinite entry of `m`.
@@ -188,7 +213,12 @@ pub(crate) fn check_finite(name: &'static str, m: &Mat<f64>) -> Result<()> {
         for i in 0..m.nrows() {
             let value = m[(i, j)];
             if !value.is_finite() {
-                return Err(LtiError::NonFinite { name, row: i, col: j, value });
+                return Err(LtiError::NonFinite {
+                    name,
+                    row: i,
+                    col: j,
+                    value,
+                });
             }
         }
     }
@@ -212,13 +242,20 @@ pub fn mat_from_rows(rows: &[Vec<f64>]) -> Result<Mat<f64>> {
 
 /// The rows of a matrix as nested vectors (for serialization).
 pub fn mat_to_rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
 }
 
 /// Errors on the first NaN or infinite entry of a coefficient list.
 pub(crate) fn check_finite_slice(name: &'static str, v: &[f64]) -> Result<()> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(LtiError::NonFinite { name, row: 0, col: i, value: v[i] }),
+        Some(i) => Err(LtiError::NonFinite {
+            name,
+            row: 0,
+            col: i,
+            value: v[i],
+        }),
         None => Ok(()),
     }
 }

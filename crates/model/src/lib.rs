@@ -1,2 +1,46 @@
 //! `ambkit-model`: reads ambkit model files (TOML) into validated domain objects.
+//!
+//! A model file is checked in two stages, like ripgrep's low/high-level arguments:
+//! the TOML is parsed into a spanned tree whose tables reject unknown keys, then each
+//! schema reads its keys, converts quantities with units to SI and validates sizes
+//! and ranges. Every problem found is collected, with its file, line and key, into
+//! one [`ModelError`], which implements [`miette::Diagnostic`].
+//!
+//! Main items:
+//! - [`load_lti_model`] / [`parse_lti_model`] read `[transfer_function]` or
+//!   `[state_space]` files into an [`LtiModel`] holding an [`LtiSystem`];
+//! - [`units`]: [`units::Dimension`], [`units::parse_quantity`] (`"0.5 mm"`, `"8000 rpm"`);
+//! - [`matrix_file`]: `.npy` and CSV matrix readers;
+//! - [`ModelError`] and its [`Issue`]s.
+//!
+//! It depends on the physics crates (today `ambkit-lti`) and never on `ambkit-report`
+//! or the CLI; it reads files but never prints.
+//!
+//! ```
+//! use ambkit_model::{parse_lti_model, LtiSystem};
+//! let text = r#"
+//! [state_space]
+//! a = [[0.0, 1.0], [-200.0, -30.0]]
+//! b = [[0.0], [1.0]]
+//! c = [[200.0, 1.0]]
+//! sample_time = "100 us"
+//! "#;
+//! let model = parse_lti_model(text, "inline.toml", std::path::Path::new("."))?;
+//! let LtiSystem::StateSpace(ss) = &model.system else { unreachable!() };
+//! assert_eq!((ss.states(), ss.inputs(), ss.outputs()), (2, 1, 1));
+//! # Ok::<(), ambkit_model::ModelError>(())
+//! ```
 #![deny(missing_docs)]
+
+mod document;
+mod error;
+mod lti_model;
+pub mod matrix_file;
+mod suggest;
+pub mod units;
+
+pub use error::{Issue, IssueKind, ModelError};
+pub use lti_model::{
+    LtiModel, LtiSystem, MODEL_KEYS, ModelInfo, STATE_SPACE_KEYS, TOP_LEVEL_KEYS,
+    TRANSFER_FUNCTION_KEYS, load_lti_model, parse_lti_model,
+};

@@ -17,10 +17,16 @@ pub fn evaluate(sys: &StateSpace, s: Complex64) -> Result<Mat<Complex64>> {
         let diag = if i == j { s } else { Complex64::new(0.0, 0.0) };
         diag - a[(i, j)]
     });
-    let x = solve_complex(&shifted, &to_complex(sys.b()), &format!("sI - A at s = {s}"))?;
+    let x = solve_complex(
+        &shifted,
+        &to_complex(sys.b()),
+        &format!("sI - A at s = {s}"),
+    )?;
     let cx = to_complex(sys.c()) * x;
     let d = sys.d();
-    Ok(Mat::from_fn(sys.outputs(), sys.inputs(), |i, j| cx[(i, j)] + d[(i, j)]))
+    Ok(Mat::from_fn(sys.outputs(), sys.inputs(), |i, j| {
+        cx[(i, j)] + d[(i, j)]
+    }))
 }
 
 /// Flat `[k][output][input]` values at every point.

@@ -8,9 +8,24 @@
 //!   spec 8.11.1, then O(n) per frequency and channel.
 //!
 //! [`FrequencyMethod::Auto`] picks the modal form when the eigenvector basis is well
-//! conditioned and Hessenberg otherwise.
+//! conditioned (1-norm condition estimate of the column-normalized eigenvector
+//! matrix at most [`MODAL_CONDITION_LIMIT`]) and no pole lies within
+//! [`NEAR_POLE_LIMIT`] (relative) of a requested point; Hessenberg otherwise.
+//!
+//! Costs for n states, m inputs, p outputs and N points (flops, leading terms):
+//!
+//! | method     | once                         | per point                            |
+//! |------------|------------------------------|--------------------------------------|
+//! | Direct     | -                            | 8/3 n^3 (complex LU) + n^2 m         |
+//! | Hessenberg | 10/3 n^3                     | 4 (1 + min(p, m)) n^2                |
+//! | Modal      | ~25 n^3 (eigenvectors) + LU  | 8 n p m                              |
+//!
+//! All methods run single-threaded: the per-point work is too small to split
+//! profitably on two cores, and faer's parallelism is off in this workspace.
 
 mod direct;
+mod hessenberg;
+mod modal;
 
 use num_complex::Complex64;
 
@@ -18,6 +33,19 @@ use crate::error::{LtiError, Result};
 use crate::state_space::{StateSpace, Timebase};
 
 pub use direct::evaluate;
+
+/// The largest condition estimate of the eigenvector matrix for which
+/// [`FrequencyMethod::Auto`] uses the modal form.
+///
+/// The modal sum loses about `condition * eps` relative accuracy, so 1e6 keeps it
+/// near 1e-10, well inside the 1e-9 agreement the tests demand of every method;
+/// beyond it the backward-stable Hessenberg method is used.
+pub const MODAL_CONDITION_LIMIT: f64 = 1e6;
+
+/// [`FrequencyMethod::Auto`] avoids the modal form when some pole is closer than
+/// this to a requested point, relative to `max |lambda| + |s|`: such a point is
+/// (nearly) singular, and the Hessenberg method then reports it as an error.
+pub const NEAR_POLE_LIMIT: f64 = 1e-10;
 
 /// How to compute a frequency response.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -64,7 +92,9 @@ impl FrequencyResponse {
 
     /// The response of one channel over all frequencies.
     pub fn channel(&self, output: usize, input: usize) -> Vec<Complex64> {
-        (0..self.omega.len()).map(|k| self.at(k, output, input)).collect()
+        (0..self.omega.len())
+            .map(|k| self.at(k, output, input))
+            .collect()
     }
 }
 
@@ -72,7 +102,9 @@ impl FrequencyResponse {
 /// `H(e^{j w Ts})` of a discrete-time one.
 ///
 /// Errors on a non-finite or negative frequency, or when `jwI - A` is singular at
-/// one of the requested frequencies (a pole on the imaginary axis).
+/// one of the requested frequencies (a pole on the imaginary axis, or on the unit
+/// circle in discrete time); never returns inf or NaN. The costs of the methods
+/// are in the [module documentation](self).
 pub fn frequency_response(
     sys: &StateSpace,
     omega: &[f64],
@@ -87,13 +119,33 @@ pub fn frequency_response(
             });
         }
     }
-    let method = match options.method {
-        FrequencyMethod::Auto => FrequencyMethod::Direct,
-        m => m,
-    };
     let points: Vec<Complex64> = omega.iter().map(|&w| point(sys.timebase(), w)).collect();
-    let values = match method {
-        _ => direct::response(sys, &points)?,
+    let (method, values) = match options.method {
+        FrequencyMethod::Direct => (FrequencyMethod::Direct, direct::response(sys, &points)?),
+        FrequencyMethod::Hessenberg => (
+            FrequencyMethod::Hessenberg,
+            hessenberg::HessenbergForm::new(sys)?.response(&points)?,
+        ),
+        FrequencyMethod::Modal => (
+            FrequencyMethod::Modal,
+            modal::ModalForm::new(sys)?.response(&points, 0.0)?,
+        ),
+        FrequencyMethod::Auto => {
+            let modal = modal::ModalForm::new(sys)
+                .ok()
+                .filter(|form| form.condition <= MODAL_CONDITION_LIMIT)
+                .and_then(|form| form.response(&points, NEAR_POLE_LIMIT).ok());
+            match modal {
+                Some(values) => (FrequencyMethod::Modal, values),
+                // A defective or ill-conditioned eigenbasis, a pole (nearly) on a
+                // point, or a failed eigensolve: Hessenberg needs no eigenvectors
+                // and reports a truly singular point as an error.
+                None => (
+                    FrequencyMethod::Hessenberg,
+                    hessenberg::HessenbergForm::new(sys)?.response(&points)?,
+                ),
+            }
+        }
     };
     Ok(FrequencyResponse {
         omega: omega.to_vec(),

@@ -1,0 +1,61 @@
+//! The CLI's error type: what went wrong, rendered by miette, and its exit code.
+
+use std::path::PathBuf;
+
+/// Everything a subcommand can fail with.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum CliError {
+    /// The model file is unreadable or invalid (rendered with its source span).
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Model(#[from] ambkit_model::ModelError),
+    /// A command-line value is invalid.
+    #[error("{message}")]
+    #[diagnostic(code(ambkit::argument))]
+    Argument {
+        /// What is wrong.
+        message: String,
+        /// What would be valid.
+        #[help]
+        help: Option<String>,
+    },
+    /// A numerical analysis failed on valid input.
+    #[error("analysis failed: {0}")]
+    #[diagnostic(code(ambkit::analysis))]
+    Analysis(#[from] ambkit_lti::LtiError),
+    /// Rendering a result failed.
+    #[error("rendering failed: {0}")]
+    #[diagnostic(code(ambkit::render))]
+    Render(#[from] ambkit_report::ReportError),
+    /// Writing an output file failed.
+    #[error("cannot write {path}: {message}")]
+    #[diagnostic(code(ambkit::write))]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// stdout was closed by the reader (e.g. `| head`): not an error.
+    #[error("broken pipe")]
+    BrokenPipe,
+}
+
+impl CliError {
+    /// 2 for bad input, 1 for a failed analysis or output.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Model(_) | CliError::Argument { .. } => 2,
+            CliError::Analysis(_) | CliError::Render(_) | CliError::Write { .. } => 1,
+            CliError::BrokenPipe => 0,
+        }
+    }
+
+    /// A bad command-line value.
+    pub fn argument(message: impl Into<String>, help: impl Into<String>) -> Self {
+        CliError::Argument {
+            message: message.into(),
+            help: Some(help.into()),
+        }
+    }
+}

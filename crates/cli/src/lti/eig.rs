@@ -1,0 +1,50 @@
+//! `ambkit lti eig FILE`: balanced eigenvalues of A in the EIGS table form (spec Table 8.3).
+
+use ambkit_lti::eigen::{EigenTable, eigenvalues};
+use serde::Serialize;
+
+use crate::args::EigArgs;
+use crate::error::CliError;
+use crate::output::{print, print_json};
+
+/// The JSON contract of `lti eig --json` (keys scripts depend on).
+#[derive(Serialize)]
+struct EigOutput<'a> {
+    model: String,
+    states: usize,
+    eigenvalues: Vec<Complex>,
+    stable: bool,
+    table: &'a EigenTable,
+}
+
+#[derive(Serialize)]
+struct Complex {
+    re: f64,
+    im: f64,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &EigArgs) -> Result<(), CliError> {
+    let model = super::load(&args.file)?;
+    let sys = model.to_state_space()?;
+    let values = eigenvalues(sys.a())?;
+    let table = EigenTable::from_eigenvalues(&values)?;
+    if args.common.json {
+        return print_json(&EigOutput {
+            model: model.display_name(),
+            states: sys.states(),
+            eigenvalues: values
+                .iter()
+                .map(|v| Complex { re: v.re, im: v.im })
+                .collect(),
+            stable: table.stable,
+            table: &table,
+        });
+    }
+    if args.common.quiet {
+        return Ok(());
+    }
+    let mut text = format!("{}: {} states\n\n", model.display_name(), sys.states());
+    text.push_str(&ambkit_report::lti::eigen_table_text(&table)?);
+    print(&text)
+}

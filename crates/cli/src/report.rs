@@ -1,0 +1,151 @@
+//! `ambkit report [FILE]`: an HTML report of a model, or of the bundled default system.
+//!
+//! Each analysis contributes a section; later capabilities add theirs here.
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use ambkit_lti::bode::{bode, default_range, logspace};
+use ambkit_lti::difference_equation::tustin_polynomials;
+use ambkit_lti::discretize::{DiscretizationMethod, discretize};
+use ambkit_lti::eigen::{EigenTable, eigenvalues};
+use ambkit_lti::freqresp::{FrequencyOptions, frequency_response};
+use ambkit_lti::margins::margins;
+use ambkit_lti::time_response::{ResponseOptions, step};
+use ambkit_lti::zeros::poles;
+use ambkit_lti::{StateSpace, Timebase};
+use ambkit_model::{LtiModel, LtiSystem, parse_lti_model};
+use ambkit_report::lti as render;
+use ambkit_report::{HtmlReport, Section};
+
+use crate::args::ReportArgs;
+use crate::error::CliError;
+use crate::output::{print, write_file};
+
+/// The bundled default system: the spec 7.19 controller and a loop for margins.
+const DEFAULT_MODELS: [(&str, &str); 2] = [
+    (
+        "examples/lti/second_order.toml",
+        include_str!("../../../examples/lti/second_order.toml"),
+    ),
+    (
+        "examples/lti/pid_loop.toml",
+        include_str!("../../../examples/lti/pid_loop.toml"),
+    ),
+];
+
+/// The sample interval of the discretization section (spec 7.19 uses 100 us).
+const REPORT_SAMPLE_TIME: f64 = 1e-4;
+
+/// Runs the subcommand.
+pub fn run(args: &ReportArgs) -> Result<(), CliError> {
+    let models = match &args.file {
+        Some(path) => vec![super::lti::load(path)?],
+        None => DEFAULT_MODELS
+            .iter()
+            .map(|(name, text)| parse_lti_model(text, name, Path::new(".")))
+            .collect::<Result<Vec<_>, _>>()?,
+    };
+    let title = match &args.file {
+        Some(path) => format!("ambkit report: {}", path.display()),
+        None => "ambkit report: bundled default system".to_string(),
+    };
+    let mut report = HtmlReport::new(title)
+        .subtitle("Linear-systems analysis: eigenvalues, frequency response, step response, discretization, margins")
+        .meta("ambkit", env!("CARGO_PKG_VERSION"));
+    for model in &models {
+        report.push_section(model_section(model)?);
+    }
+    let path = args.out.join("index.html");
+    write_file(&path, report.render().as_bytes())?;
+    if !args.quiet {
+        print(&format!("report written to {}\n", path.display()))?;
+    }
+    Ok(())
+}
+
+/// Every analysis of one model as a report section.
+fn model_section(model: &LtiModel) -> Result<Section, CliError> {
+    let name = model.display_name();
+    let sys = model.to_state_space()?;
+    let mut section = Section::new(name.clone()).paragraph(format!(
+        "Source: {}. {} states, {} inputs, {} outputs, {}.",
+        model.file,
+        sys.states(),
+        sys.inputs(),
+        sys.outputs(),
+        sys.timebase()
+    ));
+    if let Some(d) = &model.info.description {
+        section = section.paragraph(d.clone());
+    }
+    let table = EigenTable::from_eigenvalues(&eigenvalues(sys.a())?)?;
+    let mut eig = Section::new("Eigenvalues (EIGS form, spec Table 8.3)");
+    for t in render::eigen_tables(&table)? {
+        if !t.rows().is_empty() {
+            eig = eig.table(t);
+        }
+    }
+    eig = eig.paragraph(if table.stable { "Stable." } else { "Unstable." });
+    section = section.subsection(eig);
+    if sys.inputs() > 0 && sys.outputs() > 0 {
+        section = section.subsection(bode_section(&name, &sys)?);
+        section = section.subsection(step_section(&name, &sys)?);
+    }
+    if let (LtiSystem::TransferFunction(tf), Timebase::Continuous) =
+        (&model.system, model.timebase())
+    {
+        let disc = discretize(&sys, REPORT_SAMPLE_TIME, DiscretizationMethod::TUSTIN)?;
+        let raw = tustin_polynomials(tf, REPORT_SAMPLE_TIME, None)?;
+        let rec = raw.delayed_causal()?;
+        section = section.subsection(
+            Section::new("Digital implementation at 100 us (spec 7.18-7.22)")
+                .paragraph(
+                    "Tustin, common form of spec 7.22: x(t + ts) = Phi x(t) + Gamma u(t), y = C x.",
+                )
+                .preformatted(render::discretization_text(&disc)?)
+                .preformatted(render::difference_equation_text(&raw, &rec)?),
+        );
+    }
+    if sys.is_siso() {
+        let m = margins(&sys)?;
+        section = section.subsection(
+            Section::new("Stability margins (model taken as the loop L, negative feedback)")
+                .preformatted(render::margins_text(&m)?),
+        );
+    }
+    Ok(section)
+}
+
+fn bode_section(name: &str, sys: &StateSpace) -> Result<Section, CliError> {
+    let (lo, hi) = default_range(poles(sys)?.iter().map(|p| p.norm()));
+    let omega = logspace(lo, hi, 400)?;
+    let response = frequency_response(sys, &omega, &FrequencyOptions::default())?;
+    let data = bode(&response, sys.names());
+    let svg = render::bode_svg(&format!("Bode diagram: {name}"), &data)?;
+    Ok(Section::new("Frequency response").figure(
+        svg,
+        format!(
+            "Magnitude and unwrapped phase, {:.3} Hz to {:.3} Hz, {:?} method.",
+            lo / (2.0 * PI),
+            hi / (2.0 * PI),
+            response.method
+        ),
+    ))
+}
+
+fn step_section(name: &str, sys: &StateSpace) -> Result<Section, CliError> {
+    let options = ResponseOptions {
+        duration: None,
+        samples: Some(500),
+        keep_states: false,
+    };
+    let response = step(sys, 0, &options)?;
+    let svg = render::time_response_svg(
+        &format!("Step response: {name}"),
+        &response,
+        &sys.names().outputs,
+    )?;
+    Ok(Section::new("Step response")
+        .figure(svg, format!("Unit step on {}.", sys.names().inputs[0])))
+}

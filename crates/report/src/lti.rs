@@ -1,0 +1,423 @@
+//! Renderings of `ambkit-lti` result types, built from the generic
+//! renderers of this crate (no arithmetic beyond display).
+
+use ambkit_lti::bode::Bode;
+use ambkit_lti::difference_equation::{DifferenceEquation, TustinPolynomials};
+use ambkit_lti::discretize::Discretization;
+use ambkit_lti::eigen::EigenTable;
+use ambkit_lti::margins::StabilityMargins;
+use ambkit_lti::time_response::TimeResponse;
+use faer::Mat;
+
+use crate::error::Result;
+use crate::number::NumberFormat;
+use crate::plot::{Axis, BodeChannel, BodePlot, Plot, ReferenceLine, Series};
+use crate::table::{Align, Cell, Column, Table};
+
+/// The EIGS table (spec Table 8.3) as two [`Table`]s: real eigenvalues, then
+/// complex pairs. Either may have no rows.
+///
+/// # Errors
+/// None in practice; a [`ReportError`](crate::ReportError) would mean a
+/// row/column mismatch inside this function.
+pub fn eigen_tables(table: &EigenTable) -> Result<[Table; 2]> {
+    let yes_no = |stable: bool| Cell::from(if stable { "yes" } else { "no" });
+    let mut real = Table::new([
+        Column::new("exponent").unit("1/s").align(Align::Right),
+        Column::new("time constant").unit("s").align(Align::Right),
+        Column::new("stable"),
+    ])
+    .title("Real eigenvalues");
+    for mode in &table.real {
+        real.push_row([
+            Cell::from(mode.exponent),
+            mode.time_constant.map_or(Cell::from("inf"), Cell::from),
+            yes_no(mode.stable),
+        ])?;
+    }
+    let mut complex = Table::new([
+        Column::new("real").unit("1/s"),
+        Column::new("imaginary").unit("rad/s"),
+        Column::new("log dec"),
+        Column::new("frequency").unit("Hz"),
+        Column::new("frequency").unit("cpm"),
+        Column::new("stable"),
+    ])
+    .title("Complex eigenvalues (one per conjugate pair)");
+    for mode in &table.complex {
+        complex.push_row([
+            Cell::from(mode.real),
+            Cell::from(mode.imaginary),
+            Cell::from(mode.log_dec),
+            Cell::from(mode.frequency),
+            Cell::from(mode.cpm),
+            yes_no(mode.stable),
+        ])?;
+    }
+    Ok([real, complex])
+}
+
+/// The EIGS table as terminal text: the non-empty tables of
+/// [`eigen_tables`] separated by a blank line, then a one-line verdict.
+///
+/// # Errors
+/// As [`eigen_tables`].
+pub fn eigen_table_text(table: &EigenTable) -> Result<String> {
+    let mut out = String::new();
+    for part in eigen_tables(table)? {
+        if !part.rows().is_empty() {
+            out.push_str(&part.to_text());
+            out.push('\n');
+        }
+    }
+    let unstable = table.real.iter().filter(|m| !m.stable).count()
+        + table.complex.iter().filter(|m| !m.stable).count();
+    if table.real.is_empty() && table.complex.is_empty() {
+        out.push_str("no eigenvalues (the system has no states)\n");
+    } else if table.stable {
+        out.push_str("stable: every eigenvalue has a negative real part\n");
+    } else {
+        out.push_str(&format!(
+            "unstable: {unstable} table entr{} with a non-negative real part\n",
+            if unstable == 1 { "y" } else { "ies" }
+        ));
+    }
+    Ok(out)
+}
+
+/// A matrix as a table with numbered rows and columns.
+///
+/// # Errors
+/// None in practice (row lengths are consistent by construction).
+pub fn matrix_table(title: &str, m: &Mat<f64>, digits: usize) -> Result<Table> {
+    let mut columns = vec![Column::new("row")];
+    columns.extend((0..m.ncols()).map(|j| Column::new(format!("{j}"))));
+    let mut table = Table::new(columns)
+        .title(title)
+        .number_format(NumberFormat::significant(digits));
+    for i in 0..m.nrows() {
+        let mut row = vec![Cell::from(i)];
+        row.extend((0..m.ncols()).map(|j| Cell::from(m[(i, j)])));
+        table.push_row(row)?;
+    }
+    Ok(table)
+}
+
+/// The matrices `Phi`, `Gamma`, `C`, `D` of a discretization as terminal text
+/// (8 significant digits).
+///
+/// # Errors
+/// As [`matrix_table`].
+pub fn discretization_text(disc: &Discretization) -> Result<String> {
+    let mut out = String::new();
+    for (title, m) in [
+        ("Phi", &disc.phi),
+        ("Gamma", &disc.gamma),
+        ("C", &disc.c),
+        ("D", &disc.d),
+    ] {
+        if m.nrows() > 0 && m.ncols() > 0 {
+            out.push_str(&matrix_table(title, m, 8)?.to_text());
+            out.push('\n');
+        }
+    }
+    Ok(out)
+}
+
+/// The difference equation of spec 7.18: the raw z-polynomials (step 4) and the
+/// one-sample-delayed recursion (step 7), 8 significant digits.
+///
+/// # Errors
+/// As [`Table::push_row`].
+pub fn difference_equation_text(
+    raw: &TustinPolynomials,
+    recursion: &DifferenceEquation,
+) -> Result<String> {
+    let fmt = NumberFormat::significant(8);
+    let n = raw.alpha.len().saturating_sub(1);
+    let mut poly = Table::new([
+        Column::new("power of z"),
+        Column::new("alpha (output)"),
+        Column::new("beta (input)"),
+    ])
+    .title("Tustin polynomials, y alpha(z) = x beta(z) (spec 7.18 step 4)")
+    .number_format(fmt);
+    for (k, (a, b)) in raw.alpha.iter().zip(&raw.beta).enumerate() {
+        poly.push_row([Cell::from(n - k), Cell::from(*a), Cell::from(*b)])?;
+    }
+    let mut rec = Table::new([
+        Column::new("delay k"),
+        Column::new("y(t - k ts)"),
+        Column::new("x(t - k ts)"),
+    ])
+    .title("Causal recursion y(t) = sum a_k y(t - k ts) + sum b_k x(t - k ts) (spec 7.18 step 7)")
+    .number_format(fmt);
+    for k in 0..recursion
+        .input_coeffs
+        .len()
+        .max(recursion.output_coeffs.len())
+    {
+        rec.push_row([
+            Cell::from(k + 1),
+            Cell::from(recursion.output_coeffs.get(k).copied()),
+            Cell::from(recursion.input_coeffs.get(k).copied()),
+        ])?;
+    }
+    Ok(format!("{}\n{}", poly.to_text(), rec.to_text()))
+}
+
+/// A Bode diagram (SVG) of every channel of `bode`.
+///
+/// # Errors
+/// As [`BodePlot::render_svg`].
+pub fn bode_svg(title: &str, bode: &Bode) -> Result<String> {
+    let mut plot = BodePlot::new(title);
+    for (c, (output, input)) in bode.channels.iter().enumerate() {
+        let mag: Vec<f64> = bode.magnitude_db[c]
+            .iter()
+            .map(|m| m.unwrap_or(f64::NAN))
+            .collect();
+        plot.push_channel(BodeChannel::new(
+            format!("{input} -> {output}"),
+            bode.frequency.clone(),
+            mag,
+            bode.phase_deg[c].clone(),
+        ));
+    }
+    plot.render_svg()
+}
+
+/// Bode data as a table: one row per frequency, magnitude and phase per channel.
+///
+/// # Errors
+/// As [`Table::push_row`].
+pub fn bode_table(bode: &Bode) -> Result<Table> {
+    let mut columns = vec![Column::new("frequency").unit("Hz")];
+    for (output, input) in &bode.channels {
+        columns.push(Column::new(format!("|{output}/{input}|")).unit("dB"));
+        columns.push(Column::new(format!("phase {output}/{input}")).unit("deg"));
+    }
+    let mut table = Table::new(columns).number_format(NumberFormat::significant(6));
+    for (k, f) in bode.frequency.iter().enumerate() {
+        let mut row = vec![Cell::from(*f)];
+        for c in 0..bode.channels.len() {
+            row.push(Cell::from(bode.magnitude_db[c][k]));
+            row.push(Cell::from(bode.phase_deg[c][k]));
+        }
+        table.push_row(row)?;
+    }
+    Ok(table)
+}
+
+/// Step (or any time) response of every output as one SVG plot.
+///
+/// # Errors
+/// As [`Plot::render_svg`].
+pub fn time_response_svg(
+    title: &str,
+    response: &TimeResponse,
+    outputs: &[String],
+) -> Result<String> {
+    let mut plot = Plot::new(
+        title,
+        Axis::linear("time").unit("s"),
+        Axis::linear("output"),
+    )
+    .reference(ReferenceLine::horizontal(0.0));
+    for (i, y) in response.outputs.iter().enumerate() {
+        let name = outputs.get(i).cloned().unwrap_or_else(|| format!("y{i}"));
+        plot.push_series(Series::new(name, response.time.clone(), y.clone()));
+    }
+    plot.render_svg()
+}
+
+/// Gain and phase margins, crossings and sensitivity peak as terminal text.
+///
+/// # Errors
+/// As [`Table::push_row`].
+pub fn margins_text(m: &StabilityMargins) -> Result<String> {
+    let fmt = NumberFormat::significant(6);
+    let mut summary = Table::new([
+        Column::new("quantity"),
+        Column::new("value"),
+        Column::new("unit"),
+        Column::new("at"),
+        Column::new("unit "),
+    ])
+    .title("Stability margins")
+    .number_format(fmt);
+    let none = || Cell::from("none");
+    match &m.gain_margin {
+        Some(g) => summary.push_row([
+            Cell::from("gain margin"),
+            Cell::from(g.gain_margin_db),
+            Cell::from("dB"),
+            Cell::from(g.frequency_hz),
+            Cell::from("Hz"),
+        ])?,
+        None => summary.push_row([
+            Cell::from("gain margin"),
+            Cell::from("infinite"),
+            Cell::Empty,
+            none(),
+            Cell::Empty,
+        ])?,
+    }
+    match &m.phase_margin {
+        Some(p) => summary.push_row([
+            Cell::from("phase margin"),
+            Cell::from(p.phase_margin),
+            Cell::from("deg"),
+            Cell::from(p.frequency_hz),
+            Cell::from("Hz"),
+        ])?,
+        None => summary.push_row([
+            Cell::from("phase margin"),
+            Cell::from("infinite"),
+            Cell::Empty,
+            none(),
+            Cell::Empty,
+        ])?,
+    }
+    summary.push_row([
+        Cell::from("delay margin"),
+        m.delay_margin.map_or(Cell::from("infinite"), Cell::from),
+        Cell::from("s"),
+        Cell::Empty,
+        Cell::Empty,
+    ])?;
+    if let Some(s) = &m.sensitivity {
+        summary.push_row([
+            Cell::from("sensitivity peak |S|max"),
+            Cell::from(s.peak),
+            Cell::from(""),
+            Cell::from(s.frequency_hz),
+            Cell::from("Hz"),
+        ])?;
+        summary.push_row([
+            Cell::from("sensitivity peak"),
+            Cell::from(s.peak_db),
+            Cell::from("dB"),
+            Cell::from(s.frequency_hz),
+            Cell::from("Hz"),
+        ])?;
+    }
+    let mut out = summary.to_text();
+    if m.gain_crossings.len() + m.phase_crossings.len() > 2 {
+        let mut all = Table::new([
+            Column::new("crossing"),
+            Column::new("frequency").unit("Hz"),
+            Column::new("margin"),
+        ])
+        .title("All crossings")
+        .number_format(fmt);
+        for g in &m.gain_crossings {
+            all.push_row([
+                Cell::from("|L| = 1 (phase margin, deg)"),
+                Cell::from(g.frequency_hz),
+                Cell::from(g.phase_margin),
+            ])?;
+        }
+        for p in &m.phase_crossings {
+            all.push_row([
+                Cell::from("phase = -180 (gain margin, dB)"),
+                Cell::from(p.frequency_hz),
+                Cell::from(p.gain_margin_db),
+            ])?;
+        }
+        out.push('\n');
+        out.push_str(&all.to_text());
+    }
+    Ok(out)
+}
+
+/// A step (or any time) response as a table sampled at about 20 evenly spaced
+/// instants of the computed grid (the full data is in the JSON output).
+///
+/// # Errors
+/// As [`Table::push_row`].
+pub fn step_summary_text(
+    input: &str,
+    outputs: &[String],
+    response: &TimeResponse,
+) -> Result<String> {
+    let mut columns = vec![Column::new("time").unit("s")];
+    columns.extend(
+        (0..response.outputs.len())
+            .map(|i| Column::new(outputs.get(i).cloned().unwrap_or_else(|| format!("y{i}")))),
+    );
+    let mut table = Table::new(columns)
+        .title(format!("Response to a unit step on {input}"))
+        .number_format(NumberFormat::significant(6));
+    let len = response.time.len();
+    let stride = len.div_ceil(20).max(1);
+    let mut rows: Vec<usize> = (0..len).step_by(stride).collect();
+    if len > 0 && rows.last() != Some(&(len - 1)) {
+        rows.push(len - 1);
+    }
+    for k in rows {
+        let mut row = vec![Cell::from(response.time[k])];
+        row.extend(response.outputs.iter().map(|y| Cell::from(y[k])));
+        table.push_row(row)?;
+    }
+    Ok(table.to_text())
+}
+
+#[cfg(test)]
+mod tests {
+    use ambkit_lti::eigen::{ComplexMode, RealMode};
+
+    use super::*;
+
+    #[test]
+    fn eigen_table_text_lists_both_kinds_and_the_verdict() {
+        let table = EigenTable {
+            real: vec![
+                RealMode {
+                    exponent: 0.0,
+                    time_constant: None,
+                    stable: false,
+                },
+                RealMode {
+                    exponent: -2.0,
+                    time_constant: Some(0.5),
+                    stable: true,
+                },
+            ],
+            complex: vec![ComplexMode {
+                real: -1.0,
+                imaginary: 100.0,
+                log_dec: 0.0628319,
+                frequency: 15.9155,
+                cpm: 954.93,
+                stable: true,
+            }],
+            stable: false,
+        };
+        let text = eigen_table_text(&table).unwrap();
+        let expected = "\
+Real eigenvalues
+exponent [1/s]  time constant [s]  stable
+--------------  -----------------  ------
+             0                inf  no
+            -2                0.5  yes
+
+Complex eigenvalues (one per conjugate pair)
+real [1/s]  imaginary [rad/s]    log dec  frequency [Hz]  frequency [cpm]  stable
+----------  -----------------  ---------  --------------  ---------------  ------
+        -1                100  0.0628319         15.9155           954.93  yes
+
+unstable: 1 table entry with a non-negative real part
+";
+        assert_eq!(text, expected);
+        let empty = EigenTable {
+            real: Vec::new(),
+            complex: Vec::new(),
+            stable: true,
+        };
+        assert_eq!(
+            eigen_table_text(&empty).unwrap(),
+            "no eigenvalues (the system has no states)\n"
+        );
+    }
+}
