@@ -29,8 +29,8 @@ const DEFAULT_MODELS: [(&str, &str); 2] = [
         include_str!("../../../examples/lti/second_order.toml"),
     ),
     (
-        "examples/lti/pid_loop.toml",
-        include_str!("../../../examples/lti/pid_loop.toml"),
+        "examples/lti/type1_loop.toml",
+        include_str!("../../../examples/lti/type1_loop.toml"),
     ),
 ];
 

@@ -159,7 +159,7 @@ fn bode_json_contract_one_row_per_channel_and_svg() {
 
 #[test]
 fn margins_of_the_type_1_loop() {
-    let v = json(&["lti", "margins", &example("pid_loop.toml"), "--json"]);
+    let v = json(&["lti", "margins", &example("type1_loop.toml"), "--json"]);
     // L = 100/(s(s+10)): w_c^2 = (-100 + sqrt(1e4 + 4e4))/2, PM = 90 - atan(w_c/10) deg.
     let wc = ((-100.0 + (1e4_f64 + 4e4).sqrt()) / 2.0).sqrt();
     let pm = 90.0 - (wc / 10.0).atan().to_degrees();
@@ -317,7 +317,7 @@ fn json_mode_prints_nothing_else_on_stdout() {
     let out = ambkit(&[
         "lti",
         "margins",
-        &example("pid_loop.toml"),
+        &example("type1_loop.toml"),
         "--json",
         "--quiet",
     ]);
@@ -325,4 +325,73 @@ fn json_mode_prints_nothing_else_on_stdout() {
     let _: Value = serde_json::from_slice(&out.stdout).unwrap();
     let quiet = ambkit(&["lti", "eig", &example("modes.toml"), "--quiet"]);
     assert!(quiet.status.success() && quiet.stdout.is_empty());
+}
+
+#[test]
+fn eig_accepts_a_model_with_only_a() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("a.toml"),
+        "[state_space]\na = [[0.0, 1.0], [-4.0, 0.0]]\n",
+    )
+    .unwrap();
+    let out = ambkit_in(dir.path(), &["lti", "eig", "a.toml", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    // Eigenvalues +-2j: an undamped pair, which is not asymptotically stable.
+    assert_eq!(v["stable"], Value::Bool(false));
+    let pair = &v["table"]["complex"][0];
+    assert!(close(
+        pair["imaginary_rad_per_s"].as_f64().unwrap(),
+        2.0,
+        1e-12
+    ));
+    assert!(close(
+        pair["frequency_Hz"].as_f64().unwrap(),
+        1.0 / std::f64::consts::PI,
+        1e-12
+    ));
+}
+
+#[test]
+fn state_space_example_with_npy_matrix_runs_every_verb() {
+    let file = example("state_space.toml");
+    for args in [
+        vec!["lti", "eig", file.as_str()],
+        vec!["lti", "bode", file.as_str(), "--points", "20"],
+        vec!["lti", "step", file.as_str(), "--points", "50"],
+        vec![
+            "lti",
+            "c2d",
+            file.as_str(),
+            "--ts",
+            "50 us",
+            "--method",
+            "zoh",
+        ],
+    ] {
+        let out = ambkit(&args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
+fn margins_flag_open_loop_unstable_plants_and_check_the_closed_loop() {
+    // The bearing axis of state_space.toml is open-loop unstable (a pole at +282.8 1/s)
+    // and has no controller: the unity-feedback loop stays unstable.
+    let v = json(&["lti", "margins", &example("state_space.toml"), "--json"]);
+    assert_eq!(v["open_loop_unstable_poles"].as_u64(), Some(1));
+    assert_eq!(v["closed_loop_stable"], Value::Bool(false));
+    // The integrator of the type-1 loop is on the boundary, not counted.
+    let v = json(&["lti", "margins", &example("type1_loop.toml"), "--json"]);
+    assert_eq!(v["open_loop_unstable_poles"].as_u64(), Some(0));
+    assert_eq!(v["closed_loop_stable"], Value::Bool(true));
 }

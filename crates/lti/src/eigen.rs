@@ -333,17 +333,18 @@ fn real_evd(a: &Mat<f64>, vectors: bool) -> Result<RawEvd> {
 /// Shifts per multishift QR sweep for eigenvalues without vectors.
 ///
 /// faer's defaults below 150 and from 3000 on; in between fewer shifts than its
-/// defaults (32 / 64), which on the 2-core AVX-512 reference machine made the
-/// eigenvalue-only QR about 15 % faster at n = 400 and 800 (measured against the
-/// defaults, interleaved runs). With eigenvectors the defaults were as fast or
-/// faster, so they are kept there.
+/// defaults (32 / 64). Measured on the 2-core AVX-512 reference machine on the
+/// peer-benchmark matrices (best of 15, eigenvalues only): n = 200 went from
+/// 13.6 ms (defaults) to 9.9 ms with 8 shifts, n = 400 from 47 ms to 42 ms with
+/// 12, n = 800 from 235 ms to 229 ms with 24.
 extern "C" fn values_only_shift_count(n: usize, _active: usize) -> usize {
     match n {
         0..30 => 2,
         30..60 => 4,
         60..150 => 12,
-        150..590 => 12,
-        590..3000 => 32,
+        150..300 => 8,
+        300..590 => 12,
+        590..3000 => 24,
         3000..6000 => 128,
         _ => 256,
     }
@@ -355,8 +356,52 @@ extern "C" fn values_only_deflation_window(n: usize, _active: usize) -> usize {
         0..30 => 2,
         30..60 => 4,
         60..150 => 10,
-        150..590 => 18,
+        150..300 => 10,
+        300..590 => 18,
+        590..3000 => 36,
+        3000..6000 => 192,
+        _ => 384,
+    }
+}
+
+/// Shifts per sweep with eigenvectors: 24 instead of faer's 32 for
+/// 300 <= n < 590 (n = 400 with vectors, 32 shifts and a 64 window: 73.8 ms; 24 and 36: 68.6 ms).
+extern "C" fn vectors_shift_count(n: usize, active: usize) -> usize {
+    match n {
+        300..590 => 24,
+        _ => faer_default_shift_count(n, active),
+    }
+}
+
+/// Deflation window matching [`vectors_shift_count`].
+extern "C" fn vectors_deflation_window(n: usize, active: usize) -> usize {
+    match n {
+        300..590 => 36,
+        _ => faer_default_deflation_window(n, active),
+    }
+}
+
+/// faer 0.24's own shift-count rule (its function is private).
+extern "C" fn faer_default_shift_count(n: usize, _active: usize) -> usize {
+    match n {
+        0..30 => 2,
+        30..60 => 4,
+        60..150 => 12,
+        150..590 => 32,
         590..3000 => 64,
+        3000..6000 => 128,
+        _ => 256,
+    }
+}
+
+/// faer 0.24's own deflation-window rule.
+extern "C" fn faer_default_deflation_window(n: usize, _active: usize) -> usize {
+    match n {
+        0..30 => 2,
+        30..60 => 4,
+        60..150 => 10,
+        150..590 => (n as f64 / (n as f64).log2()) as usize,
+        590..3000 => 96,
         3000..6000 => 192,
         _ => 384,
     }
@@ -364,9 +409,15 @@ extern "C" fn values_only_deflation_window(n: usize, _active: usize) -> usize {
 
 fn evd_params(vectors: bool) -> faer::Spec<evd::EvdParams, f64> {
     let mut params: faer::Spec<evd::EvdParams, f64> = Default::default();
-    if !vectors {
+    if vectors {
+        params.config.schur.recommended_shift_count = vectors_shift_count;
+        params.config.schur.recommended_deflation_window = vectors_deflation_window;
+    } else {
         params.config.schur.recommended_shift_count = values_only_shift_count;
         params.config.schur.recommended_deflation_window = values_only_deflation_window;
+        // Small aggressive-early-deflation windows are faster unblocked below 150
+        // (faer's default switch is at 75).
+        params.config.schur.blocking_threshold = 150;
     }
     params
 }

@@ -46,8 +46,8 @@ fn second_order_example_is_spec_7_19_transfer_function() {
 }
 
 #[test]
-fn pid_loop_example_is_type_1_loop() {
-    let model = load_lti_model(&examples_dir().join("pid_loop.toml")).unwrap();
+fn type1_loop_example_is_type_1_loop() {
+    let model = load_lti_model(&examples_dir().join("type1_loop.toml")).unwrap();
     let LtiSystem::TransferFunction(tf) = &model.system else {
         panic!("expected a transfer function")
     };

@@ -1,6 +1,10 @@
 //! `ambkit lti margins FILE`: gain/phase/delay margins and the sensitivity peak of a SISO loop.
 
+use ambkit_lti::eigen::eigenvalues;
+use ambkit_lti::interconnect::{FeedbackSign, feedback};
 use ambkit_lti::margins::{StabilityMargins, margins};
+use ambkit_lti::{StateSpace, Timebase};
+use faer::Mat;
 use serde::Serialize;
 
 use crate::args::MarginsArgs;
@@ -10,8 +14,34 @@ use crate::output::{print, print_json};
 #[derive(Serialize)]
 struct MarginsOutput<'a> {
     model: String,
+    /// Open-loop poles of L in the right half plane (outside the unit circle in
+    /// discrete time): with any, margins alone do not decide closed-loop stability.
+    open_loop_unstable_poles: usize,
+    /// Whether the unity negative-feedback loop 1/(1 + L) is stable (its eigenvalues).
+    closed_loop_stable: bool,
     #[serde(flatten)]
     margins: &'a StabilityMargins,
+}
+
+/// Counts open-loop poles strictly inside the right half plane (outside the unit
+/// circle), which the Nyquist criterion must see encircled, and checks that every
+/// closed-loop eigenvalue is strictly stable. Poles on the stability boundary
+/// (integrators) are not counted: the Nyquist contour is indented around them.
+fn loop_stability(sys: &StateSpace) -> Result<(usize, bool), CliError> {
+    let timebase = sys.timebase();
+    // Distance beyond the boundary, positive outside.
+    let excess = |p: &num_complex::Complex64| match timebase {
+        Timebase::Continuous => p.re,
+        Timebase::Discrete { .. } => p.norm() - 1.0,
+    };
+    let open = eigenvalues(sys.a())?;
+    let scale = open.iter().map(|p| p.norm()).fold(1.0, f64::max);
+    let boundary = 1e-12 * scale;
+    let open_unstable = open.iter().filter(|p| excess(p) > boundary).count();
+    let unity = StateSpace::static_gain(Mat::from_fn(1, 1, |_, _| 1.0))?.with_timebase(timebase);
+    let closed = feedback(sys, &unity, FeedbackSign::Negative)?;
+    let closed_stable = eigenvalues(closed.a())?.iter().all(|p| excess(p) < 0.0);
+    Ok((open_unstable, closed_stable))
 }
 
 /// Runs the subcommand.
@@ -30,9 +60,12 @@ pub fn run(args: &MarginsArgs) -> Result<(), CliError> {
         ));
     }
     let result = margins(&sys)?;
+    let (open_loop_unstable_poles, closed_loop_stable) = loop_stability(&sys)?;
     if args.common.json {
         return print_json(&MarginsOutput {
             model: model.display_name(),
+            open_loop_unstable_poles,
+            closed_loop_stable,
             margins: &result,
         });
     }
@@ -41,5 +74,20 @@ pub fn run(args: &MarginsArgs) -> Result<(), CliError> {
     }
     let mut text = format!("{}: loop L(s), negative feedback\n\n", model.display_name());
     text.push_str(&ambkit_report::lti::margins_text(&result)?);
+    text.push_str(&format!(
+        "\nclosed loop 1/(1 + L): {}\n",
+        if closed_loop_stable {
+            "stable"
+        } else {
+            "UNSTABLE"
+        }
+    ));
+    if open_loop_unstable_poles > 0 {
+        text.push_str(&format!(
+            "note: L has {open_loop_unstable_poles} unstable open-loop pole(s); the margins above \
+             are distances to the critical point, not a stability proof (Nyquist: the closed \
+             loop needs {open_loop_unstable_poles} counter-clockwise encirclement(s) of -1)\n"
+        ));
+    }
     print(&text)
 }
