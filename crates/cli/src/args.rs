@@ -6,7 +6,12 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// ambkit: engineering toolkit for active magnetic bearings and large-gap magnetic suspension.
 #[derive(Debug, Parser)]
-#[command(name = "ambkit", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "ambkit",
+    version,
+    about = "ambkit: engineering toolkit for active magnetic bearings and large-gap magnetic suspension",
+    propagate_version = true
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]

@@ -5,14 +5,13 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use ambkit_lti::bode::{bode, default_range, logspace};
+use ambkit_lti::bode::{bode, default_frequency_range, logspace};
 use ambkit_lti::difference_equation::tustin_polynomials;
 use ambkit_lti::discretize::{DiscretizationMethod, discretize};
 use ambkit_lti::eigen::{EigenTable, eigenvalues};
 use ambkit_lti::freqresp::{FrequencyOptions, frequency_response};
 use ambkit_lti::margins::margins;
 use ambkit_lti::time_response::{ResponseOptions, step};
-use ambkit_lti::zeros::poles;
 use ambkit_lti::{StateSpace, Timebase};
 use ambkit_model::{LtiModel, LtiSystem, parse_lti_model};
 use ambkit_report::lti as render;
@@ -118,7 +117,7 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
 }
 
 fn bode_section(name: &str, sys: &StateSpace) -> Result<Section, CliError> {
-    let (lo, hi) = default_range(poles(sys)?.iter().map(|p| p.norm()));
+    let (lo, hi) = default_frequency_range(sys)?;
     let omega = logspace(lo, hi, 400)?;
     let response = frequency_response(sys, &omega, &FrequencyOptions::default())?;
     let data = bode(&response, sys.names());

@@ -6,6 +6,8 @@ use std::f64::consts::PI;
 use crate::error::{LtiError, Result};
 use crate::freqresp::FrequencyResponse;
 use crate::names::SignalNames;
+use crate::state_space::StateSpace;
+use crate::zeros::{poles, zeros};
 
 /// Magnitude and phase of every channel of a sampled frequency response.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -128,6 +130,21 @@ pub fn default_range(characteristic: impl IntoIterator<Item = f64>) -> (f64, f64
     let low = 10f64.powf((lo / 10.0).log10().floor());
     let high = 10f64.powf((hi * 10.0).log10().ceil());
     (low, high)
+}
+
+/// [`default_range`] of a system: its pole magnitudes and, for SISO systems,
+/// its zero magnitudes (rad/s).
+///
+/// Errors only if the poles cannot be computed; zeros that cannot be computed
+/// are left out (they only refine the range).
+pub fn default_frequency_range(sys: &StateSpace) -> Result<(f64, f64)> {
+    let mut characteristic: Vec<f64> = poles(sys)?.iter().map(|p| p.norm()).collect();
+    if sys.is_siso() {
+        if let Ok(z) = zeros(sys) {
+            characteristic.extend(z.iter().map(|z| z.norm()));
+        }
+    }
+    Ok(default_range(characteristic))
 }
 
 #[cfg(test)]

@@ -105,14 +105,7 @@ fn tustin_gain(ts: f64, prewarp: Option<f64>) -> Result<f64> {
     let Some(w) = prewarp else {
         return Ok(2.0 / ts);
     };
-    let nyquist = std::f64::consts::PI / ts;
-    if !(w.is_finite() && w > 0.0 && w < nyquist) {
-        return Err(LtiError::OutOfRange {
-            name: "prewarp frequency",
-            value: w,
-            valid: format!("0 < w < pi / tau = {nyquist:.6e} rad/s (below Nyquist)"),
-        });
-    }
+    crate::discretize::check_prewarp(w, ts)?;
     Ok(w / (0.5 * w * ts).tan())
 }
 

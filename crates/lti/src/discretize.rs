@@ -156,10 +156,9 @@ pub fn discretize(
     })
 }
 
-/// The step `h` that replaces `tau` in the bilinear formulas: `tau` itself, or
-/// `2 tan(w tau / 2) / w` so that `s = j w` maps exactly onto `z = e^(j w tau)`.
-fn bilinear_step(ts: f64, prewarp: Option<f64>) -> Result<f64> {
-    let Some(w) = prewarp else { return Ok(ts) };
+/// Errors unless the prewarp frequency `w` (rad/s) lies strictly between 0 and
+/// the Nyquist frequency `pi / ts`, where `tan(w ts / 2)` is finite and positive.
+pub(crate) fn check_prewarp(w: f64, ts: f64) -> Result<()> {
     let nyquist = std::f64::consts::PI / ts;
     if !(w.is_finite() && w > 0.0 && w < nyquist) {
         return Err(LtiError::OutOfRange {
@@ -168,6 +167,14 @@ fn bilinear_step(ts: f64, prewarp: Option<f64>) -> Result<f64> {
             valid: format!("0 < w < pi / tau = {nyquist:.6e} rad/s (below Nyquist)"),
         });
     }
+    Ok(())
+}
+
+/// The step `h` that replaces `tau` in the bilinear formulas: `tau` itself, or
+/// `2 tan(w tau / 2) / w` so that `s = j w` maps exactly onto `z = e^(j w tau)`.
+fn bilinear_step(ts: f64, prewarp: Option<f64>) -> Result<f64> {
+    let Some(w) = prewarp else { return Ok(ts) };
+    check_prewarp(w, ts)?;
     Ok(2.0 * (0.5 * w * ts).tan() / w)
 }
 

@@ -264,15 +264,7 @@ struct RawEvd {
 /// Balancing plus faer's real eigensolver (Hessenberg reduction, multishift QR,
 /// back substitution for the vectors).
 fn real_evd(a: &Mat<f64>, vectors: bool) -> Result<RawEvd> {
-    let n = a.nrows();
-    if a.ncols() != n {
-        return Err(LtiError::Dimension {
-            name: "A",
-            rows: n,
-            cols: a.ncols(),
-            expected: "square".into(),
-        });
-    }
+    let n = crate::linalg::check_square("A", a, "square")?;
     check_finite("A", a)?;
     if n == 0 {
         return Ok(RawEvd {

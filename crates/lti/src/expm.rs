@@ -12,7 +12,7 @@
 
 use faer::Mat;
 
-use crate::error::{LtiError, Result};
+use crate::error::Result;
 use crate::linalg::{identity, solve};
 use crate::state_space::check_finite;
 
@@ -67,15 +67,7 @@ const PADE_13: [f64; 14] = [
 /// Cost: `(pi_m + 4/3) n^3` flops with `pi_m <= 6` matrix products for the
 /// approximant, plus `s` squarings, `s = max(0, ceil(log2(||A||_1 / 5.37)))`.
 pub fn expm(a: &Mat<f64>) -> Result<Mat<f64>> {
-    let n = a.nrows();
-    if a.ncols() != n {
-        return Err(LtiError::Dimension {
-            name: "A",
-            rows: n,
-            cols: a.ncols(),
-            expected: "square (the exponential needs n x n)".into(),
-        });
-    }
+    let n = crate::linalg::check_square("A", a, "square (the exponential needs n x n)")?;
     check_finite("A", a)?;
     if n == 0 {
         return Ok(Mat::zeros(0, 0));
@@ -176,6 +168,7 @@ fn pade_13(a: &Mat<f64>) -> Result<Mat<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::LtiError;
     use proptest::prelude::*;
 
     fn mat(rows: &[&[f64]]) -> Mat<f64> {

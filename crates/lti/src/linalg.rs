@@ -61,6 +61,21 @@ pub fn to_complex(m: &Mat<f64>) -> Mat<Complex64> {
     Mat::from_fn(m.nrows(), m.ncols(), |i, j| Complex64::new(m[(i, j)], 0.0))
 }
 
+/// Errors unless `a` is square; returns its size. `purpose` completes the message
+/// ("square (the exponential needs n x n)").
+pub fn check_square(name: &'static str, a: &Mat<f64>, purpose: &str) -> Result<usize> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(LtiError::Dimension {
+            name,
+            rows: n,
+            cols: a.ncols(),
+            expected: purpose.into(),
+        });
+    }
+    Ok(n)
+}
+
 /// Identity matrix of size n.
 pub fn identity(n: usize) -> Mat<f64> {
     Mat::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 })

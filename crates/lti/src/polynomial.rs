@@ -386,15 +386,7 @@ impl Neg for Polynomial {
 /// for matrices already in companion or Hessenberg form. Errors on a non-square matrix.
 /// Cost: O(n^3).
 pub fn characteristic_polynomial(a: &Mat<f64>) -> Result<Polynomial> {
-    let n = a.nrows();
-    if a.ncols() != n {
-        return Err(LtiError::Dimension {
-            name: "A",
-            rows: n,
-            cols: a.ncols(),
-            expected: "a square matrix".into(),
-        });
-    }
+    let n = crate::linalg::check_square("A", a, "a square matrix")?;
     let below = |m: &dyn Fn(usize, usize) -> f64| {
         (0..n)
             .flat_map(|j| (j + 2..n).map(move |i| (i, j)))

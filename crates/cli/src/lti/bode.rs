@@ -2,9 +2,8 @@
 
 use std::f64::consts::PI;
 
-use ambkit_lti::bode::{Bode, bode, default_range, logspace};
+use ambkit_lti::bode::{Bode, bode, default_frequency_range, logspace};
 use ambkit_lti::freqresp::{FrequencyMethod, FrequencyOptions, frequency_response};
-use ambkit_lti::zeros::{poles, zeros};
 use ambkit_lti::{StateSpace, Timebase};
 use ambkit_model::units::Dimension;
 use serde::Serialize;
@@ -83,14 +82,7 @@ fn frequencies(args: &BodeArgs, sys: &StateSpace) -> Result<Vec<f64>, CliError> 
     let (auto_lo, auto_hi) = match (from, to) {
         (Some(_), Some(_)) => (0.0, 0.0),
         _ => {
-            let mut characteristic: Vec<f64> = poles(sys)?.iter().map(|p| p.norm()).collect();
-            if sys.is_siso() {
-                // Zeros only refine the default range; a failure to find them is not fatal.
-                if let Ok(z) = zeros(sys) {
-                    characteristic.extend(z.iter().map(|z| z.norm()));
-                }
-            }
-            let (lo, hi) = default_range(characteristic);
+            let (lo, hi) = default_frequency_range(sys)?;
             (lo / (2.0 * PI), hi / (2.0 * PI))
         }
     };
