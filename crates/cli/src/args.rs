@@ -63,6 +63,9 @@ pub struct CommonArgs {
 pub struct EigArgs {
     /// Model file (TOML) with [state_space] (only `a` is required) or [transfer_function].
     pub file: PathBuf,
+    /// Write a pole map (SVG: eigenvalues in the complex plane) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Shared options.
     #[command(flatten)]
     pub common: CommonArgs,

@@ -78,7 +78,8 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
     if let Some(d) = &model.info.description {
         section = section.paragraph(d.clone());
     }
-    let table = EigenTable::from_eigenvalues(&eigenvalues(sys.a())?)?;
+    let values = eigenvalues(sys.a())?;
+    let table = EigenTable::from_eigenvalues(&values)?;
     let mut eig = Section::new("Eigenvalues (EIGS form, spec Table 8.3)");
     for t in render::eigen_tables(&table)? {
         if !t.rows().is_empty() {
@@ -86,6 +87,12 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
         }
     }
     eig = eig.paragraph(if table.stable { "Stable." } else { "Unstable." });
+    if !values.is_empty() {
+        eig = eig.figure(
+            render::pole_map_svg(&format!("Eigenvalues: {name}"), &values)?,
+            "Eigenvalues in the complex plane; the dashed line is the stability boundary.",
+        );
+    }
     section = section.subsection(eig);
     if sys.inputs() > 0 && sys.outputs() > 0 {
         section = section.subsection(bode_section(&name, &sys)?);

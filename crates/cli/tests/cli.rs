@@ -73,6 +73,27 @@ fn eig_json_contract_and_values() {
 }
 
 #[test]
+fn eig_plot_writes_a_pole_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("poles.svg");
+    let out = ambkit(&[
+        "lti",
+        "eig",
+        &example("modes.toml"),
+        "--plot",
+        svg.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("eigenvalues"));
+}
+
+#[test]
 fn eig_table_for_modes_lists_hz_and_cpm() {
     let out = ambkit(&["lti", "eig", &example("modes.toml")]);
     assert!(out.status.success());

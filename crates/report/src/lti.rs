@@ -363,6 +363,33 @@ pub fn step_summary_text(
     Ok(table.to_text())
 }
 
+/// A pole map (SVG): eigenvalues in the complex plane, real part against imaginary
+/// part (both 1/s), with the stability boundary `Re = 0` dashed.
+///
+/// # Errors
+/// As [`Plot::render_svg`].
+pub fn pole_map_svg(title: &str, eigenvalues: &[num_complex::Complex64]) -> Result<String> {
+    let re: Vec<f64> = eigenvalues.iter().map(|v| v.re).collect();
+    let im: Vec<f64> = eigenvalues.iter().map(|v| v.im).collect();
+    // Pad both axes so edge points and the Re = 0 boundary stay inside the frame.
+    let padded = |values: &[f64]| {
+        let lo = values.iter().copied().fold(0.0_f64, f64::min);
+        let hi = values.iter().copied().fold(0.0_f64, f64::max);
+        let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
+        (lo - 0.08 * span, hi + 0.08 * span)
+    };
+    let (x0, x1) = padded(&re);
+    let (y0, y1) = padded(&im);
+    Plot::new(
+        title,
+        Axis::linear("real part").unit("1/s").range(x0, x1),
+        Axis::linear("imaginary part").unit("rad/s").range(y0, y1),
+    )
+    .series(Series::new("eigenvalues", re, im).without_line())
+    .reference(ReferenceLine::vertical(0.0))
+    .render_svg()
+}
+
 #[cfg(test)]
 mod tests {
     use ambkit_lti::eigen::{ComplexMode, RealMode};

@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::args::EigArgs;
 use crate::error::CliError;
-use crate::output::{print, print_json};
+use crate::output::{print, print_json, write_file};
 
 /// The JSON contract of `lti eig --json` (keys scripts depend on).
 #[derive(Serialize)]
@@ -29,6 +29,13 @@ pub fn run(args: &EigArgs) -> Result<(), CliError> {
     let sys = model.to_state_space()?;
     let values = eigenvalues(sys.a())?;
     let table = EigenTable::from_eigenvalues(&values)?;
+    if let Some(path) = &args.plot {
+        let svg = ambkit_report::lti::pole_map_svg(
+            &format!("Eigenvalues: {}", model.display_name()),
+            &values,
+        )?;
+        write_file(path, svg.as_bytes())?;
+    }
     if args.common.json {
         return print_json(&EigOutput {
             model: model.display_name(),
