@@ -146,7 +146,7 @@ impl MagneticNetwork {
         positive(&name, "area", gap.area)?;
         positive(&name, "length", gap.length)?;
         let norm = gap.normal.iter().map(|c| c * c).sum::<f64>().sqrt();
-        if !((norm - 1.0).abs() <= 1e-9) {
+        if (norm - 1.0).abs().is_nan() || (norm - 1.0).abs() > 1e-9 {
             return Err(MagneticsError::InvalidParameter {
                 element: name,
                 quantity: "normal length",
