@@ -10,30 +10,32 @@
 //! Depends on no other ambkit crate except `ambkit-lti`; never does I/O or printing.
 #![deny(missing_docs)]
 
-mod error;
 pub mod builders;
 pub mod current_selection;
 pub mod equations;
+mod error;
 pub mod force;
 pub mod inductance;
 pub mod linearize;
-pub mod solve;
 pub mod material;
 pub mod network;
 pub mod pose;
+pub mod solve;
 
-pub use error::{MagneticsError, Result};
 pub use current_selection::CurrentSelection;
+pub use equations::{
+    BookMatrices, FluxLoop, NetworkEquations, NodeEquation, book_matrices, derive_equations,
+};
+pub use error::{MagneticsError, Result};
+pub use force::{ForceComponent, Wrench, coenergy, wrench, wrench_of};
+pub use inductance::{
+    SlewRateLimit, exact_slew_rate, inductance, motional_linkage, slew_rate_limit,
+};
+pub use linearize::{LinearizedActuator, Sensitivities, linearize};
 pub use material::{BhCurve, MU0, Material, MaterialPreset};
 pub use network::{
     AirGap, Branch, BranchId, BranchKind, Coil, CoilId, IronPath, MagneticNetwork, NodeId,
     PermanentMagnet,
 };
 pub use pose::Pose;
-pub use equations::{
-    BookMatrices, FluxLoop, NetworkEquations, NodeEquation, book_matrices, derive_equations,
-};
-pub use force::{ForceComponent, Wrench, coenergy, wrench, wrench_of};
-pub use inductance::{SlewRateLimit, exact_slew_rate, inductance, motional_linkage, slew_rate_limit};
-pub use linearize::{LinearizedActuator, Sensitivities, linearize};
 pub use solve::{FluxSolution, NewtonOptions, PreparedNetwork, solve_fluxes};
