@@ -27,8 +27,70 @@ pub enum Command {
         #[command(subcommand)]
         command: LtiCommand,
     },
+    /// Magnetic actuators: flux densities, force, current gain, stiffness, inductance,
+    /// slew rate, force maps.
+    Actuator {
+        /// The analysis.
+        #[command(subcommand)]
+        command: ActuatorCommand,
+    },
     /// Write an HTML report (of the bundled default system when no FILE is given).
     Report(ReportArgs),
+}
+
+/// `ambkit actuator <verb>`.
+#[derive(Debug, Subcommand)]
+pub enum ActuatorCommand {
+    /// Bias and gap flux densities, force, current gain K_i, open-loop stiffness
+    /// K_x = -df/dx, inductance matrix and slew-rate limit at an operating point.
+    Analyze(ActuatorAnalyzeArgs),
+    /// The nonlinear force over a grid of rotor positions.
+    ForceMap(ForceMapArgs),
+}
+
+/// `ambkit actuator analyze`.
+#[derive(Debug, Args)]
+pub struct ActuatorAnalyzeArgs {
+    /// Actuator model file (TOML) with an [actuator] table.
+    pub file: PathBuf,
+    /// Rotor pose, e.g. "x = 10 um, y = 0" (default: the file's operating point).
+    #[arg(long)]
+    pub at: Option<String>,
+    /// Control currents by name ("i_x = 1 A") or one per control ("0, 6.32")
+    /// (default: the file's operating point).
+    #[arg(long)]
+    pub currents: Option<String>,
+    /// Also print the book's matrices R, N, A and dR/dq (spec 2.10.1).
+    #[arg(long)]
+    pub matrices: bool,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit actuator force-map`.
+#[derive(Debug, Args)]
+pub struct ForceMapArgs {
+    /// Actuator model file (TOML) with an [actuator] table.
+    pub file: PathBuf,
+    /// Range of rotor x positions, e.g. "-0.3 mm..0.3 mm".
+    #[arg(long, allow_hyphen_values = true)]
+    pub x: String,
+    /// Range of rotor y positions, e.g. "-0.3 mm..0.3 mm".
+    #[arg(long, allow_hyphen_values = true)]
+    pub y: String,
+    /// Grid points per axis.
+    #[arg(long, default_value_t = 21)]
+    pub points: usize,
+    /// Control currents by name or one per control (default: the file's operating point).
+    #[arg(long)]
+    pub currents: Option<String>,
+    /// Write the force map (SVG) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
 }
 
 /// `ambkit lti <verb>`.

@@ -23,6 +23,12 @@ pub enum CliError {
     #[error("analysis failed: {0}")]
     #[diagnostic(code(ambkit::analysis))]
     Analysis(#[from] ambkit_lti::LtiError),
+    /// A magnetic-network analysis failed, or its input is unusable (a pose closing a
+    /// gap, a size mismatch: exit code 2; a singular network or a non-converged
+    /// saturating solve: exit code 1).
+    #[error("actuator analysis failed: {0}")]
+    #[diagnostic(code(ambkit::magnetics))]
+    Magnetics(#[from] ambkit_magnetics::MagneticsError),
     /// Rendering a result failed.
     #[error("rendering failed: {0}")]
     #[diagnostic(code(ambkit::render))]
@@ -47,6 +53,11 @@ impl CliError {
         match self {
             CliError::Model(_) | CliError::Argument { .. } => 2,
             CliError::Analysis(_) | CliError::Render(_) | CliError::Write { .. } => 1,
+            CliError::Magnetics(e) => match e {
+                ambkit_magnetics::MagneticsError::Singular(_)
+                | ambkit_magnetics::MagneticsError::NoConvergence { .. } => 1,
+                _ => 2,
+            },
             CliError::BrokenPipe => 0,
         }
     }

@@ -2,6 +2,7 @@
 //! per `<domain> <verb>`, renders errors, and maps outcomes to exit codes
 //! (0 success, 1 analysis failed, 2 bad input). It holds no physics.
 
+mod actuator;
 mod args;
 mod error;
 mod lti;
@@ -12,7 +13,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use crate::args::{Cli, Command, LtiCommand};
+use crate::args::{ActuatorCommand, Cli, Command, LtiCommand};
 use crate::error::CliError;
 
 fn main() -> ExitCode {
@@ -47,6 +48,10 @@ fn run(cli: &Cli) -> Result<(), CliError> {
             LtiCommand::Bode(a) => lti::bode::run(a),
             LtiCommand::Margins(a) => lti::margins::run(a),
             LtiCommand::Step(a) => lti::step::run(a),
+        },
+        Command::Actuator { command } => match command {
+            ActuatorCommand::Analyze(a) => actuator::analyze::run(a),
+            ActuatorCommand::ForceMap(a) => actuator::force_map::run(a),
         },
         Command::Report(a) => report::run(a),
     }

@@ -33,12 +33,27 @@ const DEFAULT_MODELS: [(&str, &str); 2] = [
     ),
 ];
 
+/// The bundled actuator of the default report (spec 2.11.1).
+const DEFAULT_ACTUATOR: (&str, &str) = (
+    "examples/actuators/two_horseshoes.toml",
+    include_str!("../../../examples/actuators/two_horseshoes.toml"),
+);
+
 /// The sample interval of the discretization section (spec 7.19 uses 100 us).
 const REPORT_SAMPLE_TIME: f64 = 1e-4;
 
 /// Runs the subcommand.
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
+    let actuator = match &args.file {
+        None => Some(ambkit_model::parse_actuator_model(
+            DEFAULT_ACTUATOR.1,
+            DEFAULT_ACTUATOR.0,
+        )?),
+        Some(path) if is_actuator_file(path) => Some(super::actuator::load(path)?),
+        Some(_) => None,
+    };
     let models = match &args.file {
+        Some(_) if actuator.is_some() => Vec::new(),
         Some(path) => vec![super::lti::load(path)?],
         None => DEFAULT_MODELS
             .iter()
@@ -55,12 +70,24 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     for model in &models {
         report.push_section(model_section(model)?);
     }
+    if let Some(a) = &actuator {
+        report.push_section(super::actuator::report_section(a)?);
+    }
     let path = args.out.join("index.html");
     write_file(&path, report.render().as_bytes())?;
     if !args.quiet {
         print(&format!("report written to {}\n", path.display()))?;
     }
     Ok(())
+}
+
+/// True when the file at `path` defines an `[actuator]` (read as an actuator model).
+fn is_actuator_file(path: &Path) -> bool {
+    std::fs::read_to_string(path).is_ok_and(|text| {
+        text.lines().any(|l| {
+            l.trim_start().starts_with("[actuator") || l.trim_start().starts_with("[[actuator")
+        })
+    })
 }
 
 /// Every analysis of one model as a report section.

@@ -11,9 +11,13 @@
 //!   `[state_space]` files into an [`LtiModel`] holding an [`LtiSystem`];
 //! - [`units`]: [`units::Dimension`], [`units::parse_quantity`] (`"0.5 mm"`, `"8000 rpm"`);
 //! - [`matrix_file`]: `.npy` and CSV matrix readers;
+//! - [`load_actuator_model`] / [`parse_actuator_model`] read `[actuator]` files (a
+//!   general magnetic network or a builder form, with selection and operating point)
+//!   into an [`ActuatorModel`]; [`parse_pose`], [`parse_controls`], [`parse_range`]
+//!   read the same notations from the command line;
 //! - [`ModelError`] and its [`Issue`]s.
 //!
-//! It depends on the physics crates (today `ambkit-lti`) and never on `ambkit-report`
+//! It depends on the physics crates (`ambkit-lti`, `ambkit-magnetics`) and never on `ambkit-report`
 //! or the CLI; it reads files but never prints.
 //!
 //! ```
@@ -32,6 +36,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod actuator_model;
 mod document;
 mod error;
 mod lti_model;
@@ -39,6 +44,11 @@ pub mod matrix_file;
 mod suggest;
 pub mod units;
 
+pub use actuator_model::{
+    ACTUATOR_COMMON_KEYS, ACTUATOR_TOP_LEVEL_KEYS, ACTUATOR_TYPES, ActuatorModel, FORCE_COMPONENTS,
+    MATERIAL_PRESETS, OperatingPoint, POSE_KEYS, load_actuator_model, parse_actuator_model,
+    parse_controls, parse_pose, parse_range,
+};
 pub use error::{Issue, IssueKind, ModelError};
 pub use lti_model::{
     LtiModel, LtiSystem, MODEL_KEYS, ModelInfo, STATE_SPACE_KEYS, TOP_LEVEL_KEYS,

@@ -17,6 +17,8 @@
 //! * [`HtmlReport`] (module [`html`]): sections, paragraphs, tables and inline
 //!   figures in one reproducible HTML file (no timestamps, no external assets).
 //! * [`lti`]: renderings of `ambkit-lti` results (the EIGS eigenvalue table).
+//! * [`magnetics`]: renderings of `ambkit-magnetics` results (K_i, K_x, L and
+//!   gap tables, slew-rate limits, force-map figures).
 //! * [`write_atomic`]: write a file via a temporary file and a rename.
 //! * [`ReportError`]: everything above can fail with it.
 //!
@@ -57,6 +59,7 @@ mod error;
 pub mod html;
 pub mod json;
 pub mod lti;
+pub mod magnetics;
 pub mod number;
 pub mod plot;
 pub mod table;
