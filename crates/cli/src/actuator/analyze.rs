@@ -66,6 +66,8 @@ struct MatricesOutput {
     a: BTreeMap<String, Vec<Vec<f64>>>,
     /// dR/dq by coordinate name.
     d_r: BTreeMap<String, Vec<Vec<f64>>>,
+    /// The current selection law I = C Ihat (coils x controls).
+    c: Vec<Vec<f64>>,
 }
 
 /// The slew-rate results, if the selection law allows them.
@@ -204,7 +206,7 @@ pub fn run(args: &ActuatorAnalyzeArgs) -> Result<(), CliError> {
     let a = analysis(&model, &pose, &control, args.at.as_deref())?;
     let net = &model.network;
     let matrices = if args.matrices {
-        Some(matrices(net, &pose, &a.components)?)
+        Some(matrices(net, &pose, &a.components, &model.selection)?)
     } else {
         None
     };
@@ -292,9 +294,11 @@ fn matrices(
     net: &MagneticNetwork,
     pose: &Pose,
     components: &[ForceComponent],
+    selection: &faer::Mat<f64>,
 ) -> Result<MatricesOutput, CliError> {
     let book = book_matrices(net, pose)?;
     Ok(MatricesOutput {
+        c: rows(selection),
         branches: net.branches().iter().map(|b| b.name.clone()).collect(),
         r: rows(&book.r),
         n: rows(&book.n),
@@ -340,5 +344,9 @@ fn matrices_text(m: &MatricesOutput) -> Result<String, CliError> {
     for (name, d) in &m.d_r {
         add(name, d)?;
     }
+    add(
+        "C (current selection, I = C Ihat; rows: coils, columns: controls)",
+        &m.c,
+    )?;
     Ok(out)
 }
