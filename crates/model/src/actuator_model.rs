@@ -25,7 +25,7 @@ use toml::de::DeValue;
 
 use crate::document::{Context, Node, Table, parse_document, type_name};
 use crate::error::{Issue, IssueKind, ModelError};
-use crate::lti_model::{MODEL_KEYS, ModelInfo};
+use crate::lti_model::{ModelInfo, read_info};
 use crate::units::{Dimension, parse_quantity};
 
 /// Keys valid at the top level of an actuator model file.
@@ -462,27 +462,6 @@ struct Built {
     default_selection: Option<DefaultSelection>,
     /// Pole angles of a heteropolar builder (for the selection rules), rad.
     pole_angles: Option<Vec<f64>>,
-}
-
-fn read_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<ModelInfo> {
-    let Some(node) = top.get("model") else {
-        return Some(ModelInfo::default());
-    };
-    let table = Table::open(cx, top, "model", node, MODEL_KEYS)?;
-    let mut ok = true;
-    let mut text = |key: &str| match table.get(key) {
-        None => None,
-        Some(n) => {
-            let s = cx.string(n, &table.key_path(key));
-            ok &= s.is_some();
-            s
-        }
-    };
-    let info = ModelInfo {
-        name: text("name"),
-        description: text("description"),
-    };
-    ok.then_some(info)
 }
 
 fn read_amplifier(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<Option<f64>> {

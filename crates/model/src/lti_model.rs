@@ -190,7 +190,8 @@ impl<T> Read<T> {
     }
 }
 
-fn read_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<ModelInfo> {
+/// Reads the optional `[model]` table (name, description), shared by every model kind.
+pub(crate) fn read_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<ModelInfo> {
     let Some(node) = top.get("model") else {
         return Some(ModelInfo::default());
     };

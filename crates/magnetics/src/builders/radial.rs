@@ -85,34 +85,20 @@ pub(crate) fn symmetric_angles(n: usize, first: f64) -> Vec<f64> {
 /// Selection: the rule of 2.11.5 ([`CurrentSelection::heteropolar`]) for an even number
 /// of poles, otherwise the identity. Components: fx, fy.
 pub fn heteropolar(params: &HeteropolarParams) -> Result<Actuator> {
-    let n = params.pole_angles.len();
-    if n < 2 {
-        return Err(MagneticsError::InvalidParameter {
-            element: "heteropolar stator".into(),
-            quantity: "number of poles",
-            value: n as f64,
-            valid: "at least 2 poles".into(),
-        });
-    }
-    for (k, &a) in params.pole_angles.iter().enumerate() {
-        finite(&format!("heteropolar stator: pole {}", k + 1), "angle", a)?;
-    }
-    positive("heteropolar stator", "gap", params.gap)?;
-    positive("heteropolar stator", "pole area", params.pole_area)?;
-    positive("heteropolar stator", "turns", params.turns)?;
+    let n = check_radial_poles(
+        "heteropolar stator",
+        "number of poles",
+        &params.pole_angles,
+        params.gap,
+        params.pole_area,
+        params.turns,
+    )?;
     finite(
         "heteropolar stator",
         "axial position",
         params.axial_position,
     )?;
-    if !(params.rotor_radius.is_finite() && params.rotor_radius >= 0.0) {
-        return Err(MagneticsError::InvalidParameter {
-            element: "heteropolar stator".into(),
-            quantity: "rotor radius",
-            value: params.rotor_radius,
-            valid: "finite and >= 0 m".into(),
-        });
-    }
+    check_rotor_radius("heteropolar stator", params.rotor_radius)?;
     for (name, seg) in [
         ("pole leg", &params.pole_leg),
         ("back iron", &params.back_iron),
@@ -347,34 +333,20 @@ pub struct HomopolarParams {
 /// Selection (columns `i_x, i_y`, no bias column: the magnet biases):
 /// `I_k = cos theta_k i_x + sin theta_k i_y` in both planes. Components: fx, fy.
 pub fn homopolar(params: &HomopolarParams) -> Result<Actuator> {
-    let n = params.pole_angles.len();
-    if n < 2 {
-        return Err(MagneticsError::InvalidParameter {
-            element: "homopolar actuator".into(),
-            quantity: "number of poles per plane",
-            value: n as f64,
-            valid: "at least 2 poles".into(),
-        });
-    }
-    for (k, &a) in params.pole_angles.iter().enumerate() {
-        finite(&format!("homopolar actuator: pole {}", k + 1), "angle", a)?;
-    }
-    positive("homopolar actuator", "gap", params.gap)?;
-    positive("homopolar actuator", "pole area", params.pole_area)?;
-    positive("homopolar actuator", "turns", params.turns)?;
+    let n = check_radial_poles(
+        "homopolar actuator",
+        "number of poles per plane",
+        &params.pole_angles,
+        params.gap,
+        params.pole_area,
+        params.turns,
+    )?;
     positive(
         "homopolar actuator",
         "plane separation",
         params.plane_separation,
     )?;
-    if !(params.rotor_radius.is_finite() && params.rotor_radius >= 0.0) {
-        return Err(MagneticsError::InvalidParameter {
-            element: "homopolar actuator".into(),
-            quantity: "rotor radius",
-            value: params.rotor_radius,
-            valid: "finite and >= 0 m".into(),
-        });
-    }
+    check_rotor_radius("homopolar actuator", params.rotor_radius)?;
     if let Some(s) = &params.rotor_iron {
         s.validate("homopolar actuator: rotor iron")?;
     }
@@ -451,4 +423,46 @@ pub fn homopolar(params: &HomopolarParams) -> Result<Actuator> {
         selection,
         components: vec![ForceComponent::Fx, ForceComponent::Fy],
     })
+}
+
+/// The checks every radial stator shares: at least two poles at finite angles, and a
+/// positive gap, pole area and number of turns. Returns the number of poles.
+fn check_radial_poles(
+    element: &str,
+    count_name: &'static str,
+    angles: &[f64],
+    gap: f64,
+    pole_area: f64,
+    turns: f64,
+) -> Result<usize> {
+    let n = angles.len();
+    if n < 2 {
+        return Err(MagneticsError::InvalidParameter {
+            element: element.into(),
+            quantity: count_name,
+            value: n as f64,
+            valid: "at least 2 poles".into(),
+        });
+    }
+    for (k, &a) in angles.iter().enumerate() {
+        finite(&format!("{element}: pole {}", k + 1), "angle", a)?;
+    }
+    positive(element, "gap", gap)?;
+    positive(element, "pole area", pole_area)?;
+    positive(element, "turns", turns)?;
+    Ok(n)
+}
+
+/// The rotor radius sets the gap levers (tilts move the gaps): finite and >= 0.
+fn check_rotor_radius(element: &str, rotor_radius: f64) -> Result<()> {
+    if rotor_radius.is_finite() && rotor_radius >= 0.0 {
+        Ok(())
+    } else {
+        Err(MagneticsError::InvalidParameter {
+            element: element.into(),
+            quantity: "rotor radius",
+            value: rotor_radius,
+            valid: "finite and >= 0 m".into(),
+        })
+    }
 }
