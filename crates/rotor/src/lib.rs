@@ -1,2 +1,43 @@
-//! `ambkit-rotor`: rotor finite elements, modal analysis and AMB closed loops. Being written.
+//! `ambkit-rotor`: rotor finite elements and modal analysis for magnetic-bearing rotors
+//! (spec chapter 8.1 and 8.12).
+//!
+//! - elements, all behind the [`RotorElement`] contract (mass, stiffness(speed),
+//!   damping(speed), gyroscopic, DOF mapping): [`ShaftElement`] (Timoshenko or
+//!   Euler-Bernoulli beams, circular or annular, per-element [`Material`], optional
+//!   [`RayleighDamping`]), [`DiskElement`], [`PointMass`], [`Support`] (springs and
+//!   dampers with [`SpeedTable`] coefficients) and [`Constraint`]s;
+//! - [`Rotor`], built from element lists with [`RotorBuilder`], with typed [`NodeId`] and
+//!   [`ElementId`], assembling the global `M`, `K(Omega)`, `C(Omega)`, `G`
+//!   ([`RotorMatrices`]) with 4 lateral DOFs per node `[x, y, alpha, beta]` (sign
+//!   conventions in [`element`]);
+//! - analyses, one module and one result type each: [`planar_modes`] (undamped,
+//!   mass-normalized planar modes, the modal truncation basis of spec 8.12) and
+//!   [`damped_modes`] (damped gyroscopic modes at a spin speed: whirl and natural
+//!   frequencies, damping ratios, log decrements, forward/backward whirl, as ROSS).
+//!
+//! It depends on `ambkit-lti` only (no other ambkit crate), and never does I/O,
+//! printing or plotting.
 #![deny(missing_docs)]
+
+mod banded;
+pub mod damped;
+pub mod element;
+mod error;
+pub mod lumped;
+pub mod material;
+pub mod modal;
+pub mod rotor;
+pub mod shaft;
+
+pub use damped::{
+    DampedMode, DampedModeOptions, DampedModes, EigenMethod, Whirl, damped_modes, damped_modes_of,
+    state_matrix,
+};
+pub use element::{ElementId, ElementKind, NodeId, RotorElement, SpeedTable};
+pub use error::{Result, RotorError};
+pub use lumped::{Constraint, DiskElement, PointMass, Support};
+pub use material::Material;
+pub use modal::{PlanarModeOptions, PlanarModes, Plane, planar_modes};
+pub use num_complex::Complex64;
+pub use rotor::{Rotor, RotorBuilder, RotorMatrices};
+pub use shaft::{RayleighDamping, ShaftElement, ShearCoefficient};

@@ -1,0 +1,356 @@
+//! The assembled rotor: elements, nodes and the global matrices.
+
+use faer::Mat;
+
+use crate::element::{DOFS_PER_NODE, ElementId, ElementKind, NodeId, RotorElement};
+use crate::error::{Result, RotorError};
+use crate::lumped::{Constraint, DiskElement, PointMass, Support};
+use crate::shaft::ShaftElement;
+
+/// A rotor: shaft elements chained from node 0, lumped disks and point masses,
+/// supports, constraints and any user elements.
+///
+/// Build it with [`Rotor::builder`] or [`Rotor::new`]; every element is checked when
+/// the rotor is built.
+#[derive(Debug)]
+pub struct Rotor {
+    shaft: Vec<ShaftElement>,
+    disks: Vec<DiskElement>,
+    point_masses: Vec<PointMass>,
+    supports: Vec<Support>,
+    constraints: Vec<Constraint>,
+    custom: Vec<Box<dyn RotorElement>>,
+    positions: Vec<f64>,
+}
+
+/// Collects the elements of a [`Rotor`].
+#[derive(Debug, Default)]
+pub struct RotorBuilder {
+    shaft: Vec<ShaftElement>,
+    disks: Vec<DiskElement>,
+    point_masses: Vec<PointMass>,
+    supports: Vec<Support>,
+    constraints: Vec<Constraint>,
+    custom: Vec<Box<dyn RotorElement>>,
+}
+
+impl RotorBuilder {
+    /// Appends shaft elements; each is placed after the previous one (the first at node 0),
+    /// overriding its `node` field.
+    pub fn shaft(mut self, elements: impl IntoIterator<Item = ShaftElement>) -> Self {
+        for mut e in elements {
+            e.node = NodeId(self.shaft.len());
+            self.shaft.push(e);
+        }
+        self
+    }
+    /// Adds a disk.
+    pub fn disk(mut self, disk: DiskElement) -> Self {
+        self.disks.push(disk);
+        self
+    }
+    /// Adds a point mass.
+    pub fn point_mass(mut self, mass: PointMass) -> Self {
+        self.point_masses.push(mass);
+        self
+    }
+    /// Adds a support.
+    pub fn support(mut self, support: Support) -> Self {
+        self.supports.push(support);
+        self
+    }
+    /// Adds a constraint.
+    pub fn constraint(mut self, constraint: Constraint) -> Self {
+        self.constraints.push(constraint);
+        self
+    }
+    /// Adds a user element (e.g. a magnetic bearing) implementing [`RotorElement`].
+    pub fn element(mut self, element: Box<dyn RotorElement>) -> Self {
+        self.custom.push(element);
+        self
+    }
+
+    /// Checks every element and builds the rotor.
+    ///
+    /// Errors: no shaft; an element with a non-positive length or diameter, a negative
+    /// mass or inertia, a bad coefficient table; an element at a node the shaft lacks;
+    /// a user element whose matrices do not fit its nodes.
+    pub fn build(self) -> Result<Rotor> {
+        if self.shaft.is_empty() {
+            return Err(RotorError::NoShaft);
+        }
+        let name = |kind, index| ElementId { kind, index }.to_string();
+        for (i, e) in self.shaft.iter().enumerate() {
+            e.validate(&name(ElementKind::Shaft, i))?;
+        }
+        let last = self.shaft.len();
+        let check_node = |element: String, node: NodeId| {
+            if node.0 > last {
+                Err(RotorError::NodeOutOfRange {
+                    element,
+                    node: node.0,
+                    last,
+                })
+            } else {
+                Ok(())
+            }
+        };
+        for (i, d) in self.disks.iter().enumerate() {
+            let n = name(ElementKind::Disk, i);
+            check_node(n.clone(), d.node)?;
+            d.validate(&n)?;
+        }
+        for (i, p) in self.point_masses.iter().enumerate() {
+            let n = name(ElementKind::PointMass, i);
+            check_node(n.clone(), p.node)?;
+            p.validate(&n)?;
+        }
+        for (i, s) in self.supports.iter().enumerate() {
+            let n = name(ElementKind::Support, i);
+            check_node(n.clone(), s.node)?;
+            s.validate(&n)?;
+        }
+        for (i, c) in self.constraints.iter().enumerate() {
+            check_node(format!("constraint {i}"), c.node)?;
+        }
+        for (i, e) in self.custom.iter().enumerate() {
+            let n = name(ElementKind::Custom, i);
+            let nodes = e.nodes();
+            for &node in &nodes {
+                check_node(n.clone(), node)?;
+            }
+            let expected = DOFS_PER_NODE * nodes.len();
+            for m in [e.mass(), e.stiffness(0.0), e.damping(0.0), e.gyroscopic()] {
+                if m.nrows() != expected || m.ncols() != expected {
+                    return Err(RotorError::ElementShape {
+                        element: n,
+                        rows: m.nrows(),
+                        cols: m.ncols(),
+                        nodes: nodes.len(),
+                        expected,
+                    });
+                }
+            }
+        }
+        let mut positions = Vec::with_capacity(last + 1);
+        let mut z = 0.0;
+        positions.push(z);
+        for e in &self.shaft {
+            z += e.length;
+            positions.push(z);
+        }
+        Ok(Rotor {
+            shaft: self.shaft,
+            disks: self.disks,
+            point_masses: self.point_masses,
+            supports: self.supports,
+            constraints: self.constraints,
+            custom: self.custom,
+            positions,
+        })
+    }
+}
+
+/// The global matrices of a rotor at one speed, restricted to the free DOFs.
+///
+/// Equations of motion: `M q'' + (C + Omega G) q' + K q = f`, with `q` the free DOFs
+/// listed in `free` (global indices `4 node + [x, y, alpha, beta]`).
+#[derive(Debug, Clone)]
+pub struct RotorMatrices {
+    /// The spin speed the speed-dependent coefficients were evaluated at, rad/s.
+    pub speed: f64,
+    /// Mass matrix, symmetric positive (semi)definite.
+    pub m: Mat<f64>,
+    /// Stiffness matrix at `speed`.
+    pub k: Mat<f64>,
+    /// Damping matrix at `speed` (supports and proportional damping).
+    pub c: Mat<f64>,
+    /// Gyroscopic matrix per unit speed, skew-symmetric.
+    pub g: Mat<f64>,
+    /// Global DOF index of each row/column.
+    pub free: Vec<usize>,
+    /// The number of global DOFs (`4 x nodes`), constrained ones included.
+    pub ndof: usize,
+}
+
+impl RotorMatrices {
+    /// The total velocity matrix `C + Omega G` at the stored speed.
+    pub fn velocity_matrix(&self) -> Mat<f64> {
+        &self.c + &self.g * faer::Scale(self.speed)
+    }
+}
+
+/// Which global matrix to assemble.
+#[derive(Clone, Copy)]
+enum Which {
+    M,
+    K(f64),
+    C(f64),
+    G,
+}
+
+impl Rotor {
+    /// An empty builder.
+    pub fn builder() -> RotorBuilder {
+        RotorBuilder::default()
+    }
+
+    /// A rotor from shaft elements (chained from node 0), disks and supports, ROSS style.
+    pub fn new(
+        shaft: Vec<ShaftElement>,
+        disks: Vec<DiskElement>,
+        supports: Vec<Support>,
+    ) -> Result<Self> {
+        let mut b = Self::builder().shaft(shaft);
+        for d in disks {
+            b = b.disk(d);
+        }
+        for s in supports {
+            b = b.support(s);
+        }
+        b.build()
+    }
+
+    /// Number of nodes (shaft elements + 1).
+    pub fn node_count(&self) -> usize {
+        self.positions.len()
+    }
+    /// Number of global DOFs, `4 x nodes`.
+    pub fn ndof(&self) -> usize {
+        DOFS_PER_NODE * self.node_count()
+    }
+    /// Axial node positions, m, node 0 at z = 0.
+    pub fn node_positions(&self) -> &[f64] {
+        &self.positions
+    }
+    /// The shaft elements, in order.
+    pub fn shaft(&self) -> &[ShaftElement] {
+        &self.shaft
+    }
+    /// The disks.
+    pub fn disks(&self) -> &[DiskElement] {
+        &self.disks
+    }
+    /// The point masses.
+    pub fn point_masses(&self) -> &[PointMass] {
+        &self.point_masses
+    }
+    /// The supports.
+    pub fn supports(&self) -> &[Support] {
+        &self.supports
+    }
+    /// The constraints.
+    pub fn constraints(&self) -> &[Constraint] {
+        &self.constraints
+    }
+    /// Total mass, kg (shaft, disks, and the x mass of point masses).
+    pub fn total_mass(&self) -> f64 {
+        self.shaft
+            .iter()
+            .map(ShaftElement::element_mass)
+            .sum::<f64>()
+            + self.disks.iter().map(|d| d.mass).sum::<f64>()
+            + self.point_masses.iter().map(|p| p.mx).sum::<f64>()
+    }
+
+    /// Every element through the common contract.
+    pub fn elements(&self) -> impl Iterator<Item = &dyn RotorElement> {
+        let shaft = self.shaft.iter().map(|e| e as &dyn RotorElement);
+        let disks = self.disks.iter().map(|e| e as &dyn RotorElement);
+        let pm = self.point_masses.iter().map(|e| e as &dyn RotorElement);
+        let sup = self.supports.iter().map(|e| e as &dyn RotorElement);
+        let custom = self.custom.iter().map(|e| e.as_ref());
+        shaft.chain(disks).chain(pm).chain(sup).chain(custom)
+    }
+
+    /// Global DOFs not fixed by a constraint, ascending.
+    pub fn free_dofs(&self) -> Vec<usize> {
+        let mut fixed = vec![false; self.ndof()];
+        for c in &self.constraints {
+            for (j, &f) in c.fixed.iter().enumerate() {
+                if f {
+                    fixed[c.node.dof(j)] = true;
+                }
+            }
+        }
+        (0..self.ndof()).filter(|&i| !fixed[i]).collect()
+    }
+
+    fn assemble(&self, which: Which, supports: bool) -> Mat<f64> {
+        let n = self.ndof();
+        let mut out = Mat::zeros(n, n);
+        let elements: Box<dyn Iterator<Item = &dyn RotorElement>> = if supports {
+            Box::new(self.elements())
+        } else {
+            Box::new(
+                self.shaft
+                    .iter()
+                    .map(|e| e as &dyn RotorElement)
+                    .chain(self.disks.iter().map(|e| e as &dyn RotorElement))
+                    .chain(self.point_masses.iter().map(|e| e as &dyn RotorElement)),
+            )
+        };
+        for e in elements {
+            let local = match which {
+                Which::M => e.mass(),
+                Which::K(s) => e.stiffness(s),
+                Which::C(s) => e.damping(s),
+                Which::G => e.gyroscopic(),
+            };
+            let map = e.dof_mapping();
+            for (a, &ga) in map.iter().enumerate() {
+                for (b, &gb) in map.iter().enumerate() {
+                    out[(ga, gb)] += local[(a, b)];
+                }
+            }
+        }
+        out
+    }
+
+    /// Global mass matrix over all DOFs (constraints ignored), `4n x 4n`.
+    ///
+    /// Banded: half-bandwidth 7 for shaft, disk, mass and support elements. Stored dense;
+    /// cost O(ndof^2) to zero plus O(elements) to add.
+    pub fn mass(&self) -> Mat<f64> {
+        self.assemble(Which::M, true)
+    }
+    /// Global stiffness matrix at the spin speed `speed`, rad/s.
+    pub fn stiffness(&self, speed: f64) -> Mat<f64> {
+        self.assemble(Which::K(speed), true)
+    }
+    /// Global damping matrix at `speed` (without the gyroscopic part).
+    pub fn damping(&self, speed: f64) -> Mat<f64> {
+        self.assemble(Which::C(speed), true)
+    }
+    /// Global gyroscopic matrix per unit spin speed.
+    pub fn gyroscopic(&self) -> Mat<f64> {
+        self.assemble(Which::G, true)
+    }
+
+    /// Stiffness of the shaft alone (no supports and no user elements), all DOFs: the
+    /// free-free stiffness of spec 8.12.
+    pub fn shaft_stiffness(&self) -> Mat<f64> {
+        self.assemble(Which::K(0.0), false)
+    }
+
+    /// M, K, C, G at `speed`, restricted to the free DOFs.
+    pub fn matrices(&self, speed: f64) -> RotorMatrices {
+        let free = self.free_dofs();
+        let pick = |a: Mat<f64>| {
+            if free.len() == a.nrows() {
+                a
+            } else {
+                Mat::from_fn(free.len(), free.len(), |i, j| a[(free[i], free[j])])
+            }
+        };
+        RotorMatrices {
+            speed,
+            m: pick(self.mass()),
+            k: pick(self.stiffness(speed)),
+            c: pick(self.damping(speed)),
+            g: pick(self.gyroscopic()),
+            ndof: self.ndof(),
+            free,
+        }
+    }
+}
