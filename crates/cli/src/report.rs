@@ -33,27 +33,33 @@ const DEFAULT_MODELS: [(&str, &str); 2] = [
     ),
 ];
 
-/// The bundled actuator of the default report (spec 2.11.1).
-const DEFAULT_ACTUATOR: (&str, &str) = (
-    "examples/actuators/two_horseshoes.toml",
-    include_str!("../../../examples/actuators/two_horseshoes.toml"),
-);
+/// The bundled actuators of the default report (spec 2.11.1 and 2.11.2).
+const DEFAULT_ACTUATORS: [(&str, &str); 2] = [
+    (
+        "examples/actuators/two_horseshoes.toml",
+        include_str!("../../../examples/actuators/two_horseshoes.toml"),
+    ),
+    (
+        "examples/actuators/eight_pole.toml",
+        include_str!("../../../examples/actuators/eight_pole.toml"),
+    ),
+];
 
 /// The sample interval of the discretization section (spec 7.19 uses 100 us).
 const REPORT_SAMPLE_TIME: f64 = 1e-4;
 
 /// Runs the subcommand.
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
-    let actuator = match &args.file {
-        None => Some(ambkit_model::parse_actuator_model(
-            DEFAULT_ACTUATOR.1,
-            DEFAULT_ACTUATOR.0,
-        )?),
-        Some(path) if is_actuator_file(path) => Some(super::actuator::load(path)?),
-        Some(_) => None,
+    let actuators = match &args.file {
+        None => DEFAULT_ACTUATORS
+            .iter()
+            .map(|(name, text)| ambkit_model::parse_actuator_model(text, name))
+            .collect::<Result<Vec<_>, _>>()?,
+        Some(path) if is_actuator_file(path) => vec![super::actuator::load(path)?],
+        Some(_) => Vec::new(),
     };
     let models = match &args.file {
-        Some(_) if actuator.is_some() => Vec::new(),
+        Some(_) if !actuators.is_empty() => Vec::new(),
         Some(path) => vec![super::lti::load(path)?],
         None => DEFAULT_MODELS
             .iter()
@@ -65,12 +71,12 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
         None => "ambkit report: bundled default system".to_string(),
     };
     let mut report = HtmlReport::new(title)
-        .subtitle("Linear-systems analysis: eigenvalues, frequency response, step response, discretization, margins")
+        .subtitle("Linear systems (eigenvalues, frequency and step response, discretization, margins) and magnetic actuators (forces, K_i, K_x, inductance, slew rate, force maps)")
         .meta("ambkit", env!("CARGO_PKG_VERSION"));
     for model in &models {
         report.push_section(model_section(model)?);
     }
-    if let Some(a) = &actuator {
+    for a in &actuators {
         report.push_section(super::actuator::report_section(a)?);
     }
     let path = args.out.join("index.html");
