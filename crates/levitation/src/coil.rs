@@ -1,0 +1,473 @@
+//! Coils: a winding (filament or rectangular section), a number of turns, a
+//! current limit and a pose in space.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::LevitationError;
+use crate::field::{FieldExpansion, MU_0};
+use crate::filament::{Kernel, WIRE_REL, expansion_from_jets, loop_kernel};
+use crate::jet::{Jet2, Real};
+use crate::quadrature::{bernstein, gauss_legendre, nodes_for};
+
+/// Default relative accuracy of the winding-section quadrature.
+pub const DEFAULT_QUADRATURE_TOLERANCE: f64 = 1e-12;
+/// Largest Gauss-Legendre node count per direction of a thick winding.
+pub const MAX_QUADRATURE_NODES: usize = 64;
+
+/// The winding of a coil, in the coil's local frame (axis `+z`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Winding {
+    /// All turns on one circle of radius `radius` (m) in the local plane `z = 0`.
+    Filament {
+        /// Loop radius (m), > 0.
+        radius: f64,
+    },
+    /// Turns spread uniformly over the rectangle `inner_radius <= r <=
+    /// outer_radius`, `-height/2 <= z <= height/2` (uniform current density).
+    Rectangular {
+        /// Inner winding radius (m), >= 0.
+        inner_radius: f64,
+        /// Outer winding radius (m), > inner radius.
+        outer_radius: f64,
+        /// Axial winding height (m), > 0.
+        height: f64,
+    },
+}
+
+impl Winding {
+    /// `(inner, outer)` radius (m); both equal for a filament.
+    pub fn radial_extent(&self) -> (f64, f64) {
+        match *self {
+            Winding::Filament { radius } => (radius, radius),
+            Winding::Rectangular {
+                inner_radius,
+                outer_radius,
+                ..
+            } => (inner_radius, outer_radius),
+        }
+    }
+
+    /// Axial height (m); zero for a filament.
+    pub fn height(&self) -> f64 {
+        match *self {
+            Winding::Filament { .. } => 0.0,
+            Winding::Rectangular { height, .. } => height,
+        }
+    }
+
+    fn validate(&self, owner: &str) -> Result<(), LevitationError> {
+        let bad = |parameter, value, valid| LevitationError::InvalidParameter {
+            owner: owner.to_string(),
+            parameter,
+            value,
+            valid,
+        };
+        match *self {
+            Winding::Filament { radius } => {
+                if !(radius.is_finite() && radius > 0.0) {
+                    return Err(bad(
+                        "radius",
+                        radius,
+                        "the loop radius must be finite and > 0 m",
+                    ));
+                }
+            }
+            Winding::Rectangular {
+                inner_radius,
+                outer_radius,
+                height,
+            } => {
+                if !(inner_radius.is_finite() && inner_radius >= 0.0) {
+                    return Err(bad(
+                        "inner radius",
+                        inner_radius,
+                        "the inner radius must be finite and >= 0 m",
+                    ));
+                }
+                if !(outer_radius.is_finite() && outer_radius > inner_radius) {
+                    return Err(bad(
+                        "outer radius",
+                        outer_radius,
+                        "the outer radius must be finite and > the inner radius",
+                    ));
+                }
+                if !(height.is_finite() && height > 0.0) {
+                    return Err(bad(
+                        "height",
+                        height,
+                        "the winding height must be finite and > 0 m",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Position and orientation of a coil: `global = rotation * local + centre`.
+///
+/// The columns of `rotation` are the local axes expressed in the global frame;
+/// the third column is the coil axis (direction of the moment of a positive
+/// current).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    centre: [f64; 3],
+    rotation: [[f64; 3]; 3],
+}
+
+impl Pose {
+    /// The identity pose (coil at the origin, axis `+z`).
+    pub fn identity() -> Self {
+        Self {
+            centre: [0.0; 3],
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        }
+    }
+
+    /// Centre `centre` (m), axis `+z`.
+    pub fn at(centre: [f64; 3]) -> Result<Self, LevitationError> {
+        Self::new(centre, Self::identity().rotation)
+    }
+
+    /// Centre and rotation matrix (row-major, `rotation[i][j]` = global
+    /// component i of local axis j); it must be orthonormal with determinant +1
+    /// to 1e-9.
+    pub fn new(centre: [f64; 3], rotation: [[f64; 3]; 3]) -> Result<Self, LevitationError> {
+        let err = |reason: String| LevitationError::InvalidPose {
+            owner: "pose".into(),
+            reason,
+        };
+        if !centre.iter().all(|c| c.is_finite()) {
+            return Err(err(format!("centre {centre:?} m is not finite")));
+        }
+        if !rotation.iter().flatten().all(|c| c.is_finite()) {
+            return Err(err("rotation has non-finite entries".into()));
+        }
+        for a in 0..3 {
+            for b in 0..3 {
+                let dot: f64 = (0..3).map(|i| rotation[i][a] * rotation[i][b]).sum();
+                let want = if a == b { 1.0 } else { 0.0 };
+                if (dot - want).abs() > 1e-9 {
+                    return Err(err(format!(
+                        "rotation is not orthonormal (R^T R [{a}][{b}] = {dot}, want {want}, tolerance 1e-9)"
+                    )));
+                }
+            }
+        }
+        let r = &rotation;
+        let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+            - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+            + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
+        if det < 0.0 {
+            return Err(err(format!(
+                "rotation has determinant {det}; a proper rotation has +1"
+            )));
+        }
+        Ok(Self { centre, rotation })
+    }
+
+    /// Centre and coil axis (any non-zero length; normalized). The rotation is
+    /// the smallest one taking `+z` to the axis (for axisymmetric coils the
+    /// roll about the axis does not matter).
+    pub fn from_axis(centre: [f64; 3], axis: [f64; 3]) -> Result<Self, LevitationError> {
+        let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+        if !(n.is_finite() && n > 0.0) {
+            return Err(LevitationError::InvalidPose {
+                owner: "pose".into(),
+                reason: format!("axis {axis:?} must be finite and non-zero"),
+            });
+        }
+        let [x, y, z] = axis.map(|c| c / n);
+        // Rodrigues rotation of e_z onto (x, y, z); for z ~ -1 use a half turn about x.
+        let rotation = if z < -1.0 + 1e-12 {
+            [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]]
+        } else {
+            let k = 1.0 / (1.0 + z);
+            [
+                [1.0 - k * x * x, -k * x * y, x],
+                [-k * x * y, 1.0 - k * y * y, y],
+                [-x, -y, z],
+            ]
+        };
+        Self::new(centre, rotation)
+    }
+
+    /// Centre (m).
+    pub fn centre(&self) -> [f64; 3] {
+        self.centre
+    }
+
+    /// Rotation matrix (local to global).
+    pub fn rotation(&self) -> [[f64; 3]; 3] {
+        self.rotation
+    }
+
+    /// The coil axis (unit vector, global frame).
+    pub fn axis(&self) -> [f64; 3] {
+        [
+            self.rotation[0][2],
+            self.rotation[1][2],
+            self.rotation[2][2],
+        ]
+    }
+
+    /// Global point to local coordinates: `R^T (p - c)`.
+    pub fn to_local(&self, p: [f64; 3]) -> [f64; 3] {
+        self.local_of(p)
+    }
+
+    #[inline(always)]
+    fn local_of<T: Real>(&self, p: [T; 3]) -> [T; 3] {
+        let d = [0, 1, 2].map(|i| p[i] + (-self.centre[i]));
+        let r = &self.rotation;
+        [0, 1, 2].map(|j| d[0] * r[0][j] + d[1] * r[1][j] + d[2] * r[2][j])
+    }
+
+    #[inline(always)]
+    fn global_of<T: Real>(&self, v: [T; 3]) -> [T; 3] {
+        let r = &self.rotation;
+        [0, 1, 2].map(|i| v[0] * r[i][0] + v[1] * r[i][1] + v[2] * r[i][2])
+    }
+}
+
+/// One air-core coil: winding, turns, current limit and pose.
+///
+/// A positive current circulates counter-clockwise about the coil axis (the
+/// moment points along [`Pose::axis`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Coil {
+    name: String,
+    winding: Winding,
+    turns: u32,
+    current_limit: f64,
+    pose: Pose,
+    tolerance: f64,
+}
+
+impl Coil {
+    /// A coil named `name` (used in every error message).
+    ///
+    /// `turns >= 1`; `current_limit` (A) finite and > 0.
+    pub fn new(
+        name: impl Into<String>,
+        winding: Winding,
+        turns: u32,
+        current_limit: f64,
+        pose: Pose,
+    ) -> Result<Self, LevitationError> {
+        let name = name.into();
+        winding.validate(&name)?;
+        if turns == 0 {
+            return Err(LevitationError::InvalidParameter {
+                owner: name,
+                parameter: "turns",
+                value: 0.0,
+                valid: "a coil needs at least 1 turn",
+            });
+        }
+        if !(current_limit.is_finite() && current_limit > 0.0) {
+            return Err(LevitationError::InvalidParameter {
+                owner: name,
+                parameter: "current limit",
+                value: current_limit,
+                valid: "the current limit must be finite and > 0 A",
+            });
+        }
+        Ok(Self {
+            name,
+            winding,
+            turns,
+            current_limit,
+            pose,
+            tolerance: DEFAULT_QUADRATURE_TOLERANCE,
+        })
+    }
+
+    /// The same coil with another relative accuracy for the winding-section
+    /// quadrature (`1e-15 <= tol <= 1e-2`; default
+    /// [`DEFAULT_QUADRATURE_TOLERANCE`]). Ignored for filaments.
+    pub fn with_quadrature_tolerance(mut self, tol: f64) -> Result<Self, LevitationError> {
+        if !(1e-15..=1e-2).contains(&tol) {
+            return Err(LevitationError::InvalidParameter {
+                owner: self.name,
+                parameter: "quadrature tolerance",
+                value: tol,
+                valid: "the tolerance must lie in [1e-15, 1e-2]",
+            });
+        }
+        self.tolerance = tol;
+        Ok(self)
+    }
+
+    /// The coil's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The winding.
+    pub fn winding(&self) -> &Winding {
+        &self.winding
+    }
+    /// Number of turns.
+    pub fn turns(&self) -> u32 {
+        self.turns
+    }
+    /// Current limit (A): valid currents satisfy `|I| <= limit`.
+    pub fn current_limit(&self) -> f64 {
+        self.current_limit
+    }
+    /// The pose.
+    pub fn pose(&self) -> &Pose {
+        &self.pose
+    }
+    /// Quadrature tolerance (relative).
+    pub fn quadrature_tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// The Gauss-Legendre node counts `(radial, axial)` the accuracy rule picks
+    /// for `point` (global, m); `(1, 1)` for a filament.
+    ///
+    /// Rule: in the meridian plane the filament field, as a function of the
+    /// section coordinate, is singular where the loop passes through the point,
+    /// i.e. at `r' = rho_p +- i dz` and `z' = z_p +- i dr` (`dz`, `dr`: distance
+    /// of the point from the section's axial and radial ranges). With `rho` the
+    /// Bernstein-ellipse parameter of that singularity for the interval, the
+    /// n-point rule errs like `rho^(-2n)`, so `n = ceil(ln(1/tol) / (2 ln rho)) + 2`.
+    /// Points inside the winding, or needing more than [`MAX_QUADRATURE_NODES`],
+    /// are an error.
+    pub fn quadrature_nodes(&self, point: [f64; 3]) -> Result<(usize, usize), LevitationError> {
+        match self.winding {
+            Winding::Filament { .. } => Ok((1, 1)),
+            Winding::Rectangular {
+                inner_radius,
+                outer_radius,
+                height,
+            } => {
+                let l = self.pose.to_local(point);
+                let rho = l[0].hypot(l[1]);
+                let hr = 0.5 * (outer_radius - inner_radius);
+                let cr = 0.5 * (outer_radius + inner_radius);
+                let hz = 0.5 * height;
+                let dz = (l[2].abs() - hz).max(0.0);
+                let dr = (inner_radius - rho).max(rho - outer_radius).max(0.0);
+                let nr = nodes_for(bernstein((rho - cr) / hr, dz / hr), self.tolerance);
+                let nz = nodes_for(bernstein(l[2] / hz, dr / hz), self.tolerance);
+                if nr > MAX_QUADRATURE_NODES || nz > MAX_QUADRATURE_NODES {
+                    return Err(LevitationError::InsideWinding {
+                        owner: self.name.clone(),
+                        point,
+                        nodes: nr.max(nz),
+                        max_nodes: MAX_QUADRATURE_NODES,
+                    });
+                }
+                Ok((nr, nz))
+            }
+        }
+    }
+
+    fn check_point(&self, point: [f64; 3]) -> Result<(), LevitationError> {
+        if point.iter().all(|c| c.is_finite()) {
+            Ok(())
+        } else {
+            Err(LevitationError::NonFinitePoint {
+                owner: self.name.clone(),
+                point,
+            })
+        }
+    }
+
+    fn check_current(&self, current: f64) -> Result<(), LevitationError> {
+        if current.is_finite() {
+            Ok(())
+        } else {
+            Err(LevitationError::NonFiniteCurrent {
+                owner: self.name.clone(),
+                value: current,
+            })
+        }
+    }
+
+    /// B per ampere of coil current, in the global frame, generic over the
+    /// scalar type. `point_re` is the value part of `p`.
+    #[inline(always)]
+    fn eval<T: Real>(&self, p: [T; 3], point_re: [f64; 3]) -> Result<[T; 3], LevitationError> {
+        let l = self.pose.local_of(p);
+        let turns = f64::from(self.turns);
+        let on_wire = |radius: f64, distance: f64| LevitationError::OnWire {
+            owner: self.name.clone(),
+            point: point_re,
+            distance,
+            limit: WIRE_REL * radius,
+        };
+        let local = match self.winding {
+            Winding::Filament { radius } => match loop_kernel(l[0], l[1], l[2], radius) {
+                Kernel::Field(b) => b.map(|c| c * (0.5 * MU_0 * radius * turns)),
+                Kernel::OnWire(d) => return Err(on_wire(radius, d)),
+            },
+            Winding::Rectangular {
+                inner_radius,
+                outer_radius,
+                height,
+            } => {
+                let (nr, nz) = self.quadrature_nodes(point_re)?;
+                let (xr, wr) = gauss_legendre(nr);
+                let (xz, wz) = gauss_legendre(nz);
+                let hr = 0.5 * (outer_radius - inner_radius);
+                let cr = 0.5 * (outer_radius + inner_radius);
+                let hz = 0.5 * height;
+                let mut acc = [T::cst(0.0); 3];
+                for (&xi, &wi) in xr.iter().zip(&wr) {
+                    let r = cr + hr * xi;
+                    for (&zj, &wj) in xz.iter().zip(&wz) {
+                        let zz = l[2] + (-hz * zj);
+                        // mean over the section: weights sum to 2 per direction
+                        let k = 0.125 * MU_0 * r * turns * wi * wj;
+                        match loop_kernel(l[0], l[1], zz, r) {
+                            Kernel::Field(b) => {
+                                for c in 0..3 {
+                                    acc[c] = acc[c] + b[c] * k;
+                                }
+                            }
+                            Kernel::OnWire(d) => return Err(on_wire(r, d)),
+                        }
+                    }
+                }
+                acc
+            }
+        };
+        Ok(self.pose.global_of(local))
+    }
+
+    /// B (T) per ampere of coil current at `point` (m, global frame).
+    /// O(1) for a filament, O(n_r n_z) for a thick winding (see
+    /// [`Self::quadrature_nodes`]).
+    pub fn field_per_ampere(&self, point: [f64; 3]) -> Result<[f64; 3], LevitationError> {
+        self.check_point(point)?;
+        self.eval(point, point)
+    }
+
+    /// B (T) at `point` (m) for `current` (A).
+    pub fn field(&self, point: [f64; 3], current: f64) -> Result<[f64; 3], LevitationError> {
+        self.check_current(current)?;
+        Ok(self.field_per_ampere(point)?.map(|c| c * current))
+    }
+
+    /// B, `[dB]` and the second-order gradients per ampere at `point`, exact
+    /// to rounding (automatic differentiation). About 20 times the cost of
+    /// [`Self::field_per_ampere`].
+    pub fn expansion_per_ampere(&self, point: [f64; 3]) -> Result<FieldExpansion, LevitationError> {
+        self.check_point(point)?;
+        let p = [0, 1, 2].map(|i| Jet2::var(point[i], i));
+        Ok(expansion_from_jets(&self.eval(p, point)?))
+    }
+
+    /// B, `[dB]` and second-order gradients at `point` for `current` (A).
+    pub fn expansion(
+        &self,
+        point: [f64; 3],
+        current: f64,
+    ) -> Result<FieldExpansion, LevitationError> {
+        self.check_current(current)?;
+        Ok(self.expansion_per_ampere(point)?.scaled(current))
+    }
+}

@@ -1,0 +1,111 @@
+//! The error type of the crate.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in `ambkit-levitation`.
+///
+/// Every variant names the coil (or core) and the point involved and states
+/// what would have been valid.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LevitationError {
+    /// A geometric or physical parameter is outside its valid range.
+    #[error("{owner}: {parameter} = {value} is invalid; {valid}")]
+    InvalidParameter {
+        /// The coil, core or array the parameter belongs to.
+        owner: String,
+        /// The parameter name (e.g. `"radius"`).
+        parameter: &'static str,
+        /// The rejected value (SI units).
+        value: f64,
+        /// What would be valid.
+        valid: &'static str,
+    },
+    /// A pose is not a proper rotation or has a non-finite centre.
+    #[error("{owner}: invalid pose: {reason}")]
+    InvalidPose {
+        /// The coil whose pose is wrong.
+        owner: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A field point is not finite.
+    #[error(
+        "{owner}: field point {point:?} m is not finite; every coordinate must be a finite number"
+    )]
+    NonFinitePoint {
+        /// The coil or array asked for the field.
+        owner: String,
+        /// The rejected point (m).
+        point: [f64; 3],
+    },
+    /// The field point lies on a filament wire, where the field is singular.
+    #[error(
+        "{owner}: field point {point:?} m lies on the wire (distance {distance:e} m < {limit:e} m); the field of a filament is singular there"
+    )]
+    OnWire {
+        /// The coil.
+        owner: String,
+        /// The point (m, global frame).
+        point: [f64; 3],
+        /// Its distance from the wire (m).
+        distance: f64,
+        /// The smallest accepted distance, `1e-12` times the loop radius (m).
+        limit: f64,
+    },
+    /// The field point lies inside (or too close to) a thick winding, where the
+    /// section quadrature cannot reach the stated accuracy.
+    #[error(
+        "{owner}: field point {point:?} m is inside or too close to the winding (would need {nodes} Gauss-Legendre nodes per direction, at most {max_nodes} are allowed); move the point outside the winding section"
+    )]
+    InsideWinding {
+        /// The coil.
+        owner: String,
+        /// The point (m, global frame).
+        point: [f64; 3],
+        /// Nodes the accuracy rule asked for (`usize::MAX` when inside).
+        nodes: usize,
+        /// The cap.
+        max_nodes: usize,
+    },
+    /// A coil current is NaN or infinite.
+    #[error("{owner}: current {value} A is not finite; currents must be finite numbers")]
+    NonFiniteCurrent {
+        /// The coil.
+        owner: String,
+        /// The rejected current (A).
+        value: f64,
+    },
+    /// A current exceeds its coil's limit.
+    #[error(
+        "{owner}: current {current} A exceeds the limit of {limit} A (valid: |I| <= {limit} A)"
+    )]
+    CurrentLimitExceeded {
+        /// The coil.
+        owner: String,
+        /// The current (A).
+        current: f64,
+        /// The coil's limit (A).
+        limit: f64,
+    },
+    /// The current vector does not have one entry per coil.
+    #[error("current vector has {got} entries but the array has {expected} coils")]
+    CurrentCountMismatch {
+        /// Number of coils.
+        expected: usize,
+        /// Number of currents supplied.
+        got: usize,
+    },
+    /// Two coils of an array occupy the same place (their windings overlap).
+    #[error("coils {first} and {second} overlap: {reason}; coils must not share winding volume")]
+    CoincidentCoils {
+        /// The first coil.
+        first: String,
+        /// The second coil.
+        second: String,
+        /// How they overlap.
+        reason: String,
+    },
+    /// An array was given no coils.
+    #[error("a coil array needs at least one coil")]
+    EmptyArray,
+}

@@ -1,0 +1,292 @@
+//! The field of a circular filament loop: the kernel shared by every coil type.
+//!
+//! # Formulation
+//!
+//! For a loop of radius `a` in the local plane `z = 0`, centred at the origin,
+//! current `I` counter-clockwise about `+z`, Biot-Savart gives, with
+//! `s = x^2 + y^2`, `u = a^2 + s + z^2`, `w = 2 a rho` and the averages
+//! `J0 = <D^{-3/2}>`, `J1 = <cos(phi) D^{-3/2}>` over `phi` of
+//! `D = u - w cos(phi)`:
+//!
+//! ```text
+//! B_x = (mu0 I a / 2) z x H,   B_y = (mu0 I a / 2) z y H,   H = J1 / rho,
+//! B_z = (mu0 I a / 2) (a J0 - rho J1) = (mu0 I a / 2) (a (J0 - J1) + (a - rho) J1).
+//! ```
+//!
+//! Two evaluations, chosen by `tau = (w/u)^2` (never both wrong):
+//!
+//! * `tau < 0.04` (near the axis and far away): `J0 = u^{-3/2} P0(tau)` and
+//!   `H = 2 a u^{-5/2} P1(tau)` with the binomial series `P0, P1` (14 terms,
+//!   truncation below `0.04^14 ~ 3e-20`). These are polynomials in `s`, so the
+//!   field is analytic on the axis and its derivatives of any order are exact;
+//!   no `1/rho` appears and nothing cancels.
+//! * otherwise: Bulirsch's complete elliptic integral
+//!   `cel(kc, kc^2, a, b)` with `kc^2 = alpha^2 / beta^2`,
+//!   `alpha^2 = (a - rho)^2 + z^2` computed directly (accurate next to the wire),
+//!   `beta^2 = (a + rho)^2 + z^2`:
+//!   `J1 = 2/(pi beta^3) cel(kc, kc^2, -1, 1)` and
+//!   `J0 - J1 = 2/(pi beta^3) cel(kc, kc^2, 2, 0)`, whose integrand is positive.
+//!   In this branch `kc <= 0.82`, so the one sign change of the `J1` integrand
+//!   costs at most a factor of about 4 in rounding.
+//!
+//! Both branches are generic over the crate's scalar type, so the same code
+//! yields B, `[dB]` and the second-order gradients by exact forward-mode
+//! differentiation. Cost: O(1) per point, about 5 `cel` iterations (quadratic
+//! convergence; more only within ~1e-6 radii of the wire).
+
+use crate::error::LevitationError;
+use crate::field::{FieldExpansion, MU_0};
+use crate::jet::{Jet2, Real};
+
+/// Series branch threshold on `tau = (2 a rho / u)^2`.
+const SERIES_TAU_MAX: f64 = 0.04;
+/// Number of series terms.
+const N_SERIES: usize = 14;
+/// Smallest accepted distance to the wire, relative to the loop radius.
+pub(crate) const WIRE_REL: f64 = 1e-12;
+
+/// The coefficients of `P0` and `P1` (see the module docs).
+const fn series_coefficients() -> ([f64; N_SERIES], [f64; N_SERIES]) {
+    // c[m] = (3/2)_m / m!  (binomial series of (1 - y)^{-3/2})
+    let mut c = [0.0; 2 * N_SERIES + 2];
+    c[0] = 1.0;
+    let mut m = 0;
+    while m + 1 < 2 * N_SERIES + 2 {
+        c[m + 1] = c[m] * (m as f64 + 1.5) / (m as f64 + 1.0);
+        m += 1;
+    }
+    // mean of cos^{2n}(phi) = (1/2)_n / n!
+    let mut mc = [0.0; N_SERIES + 1];
+    mc[0] = 1.0;
+    let mut n = 0;
+    while n < N_SERIES {
+        mc[n + 1] = mc[n] * (2.0 * n as f64 + 1.0) / (2.0 * n as f64 + 2.0);
+        n += 1;
+    }
+    let mut p0 = [0.0; N_SERIES];
+    let mut p1 = [0.0; N_SERIES];
+    let mut n = 0;
+    while n < N_SERIES {
+        p0[n] = c[2 * n] * mc[n];
+        p1[n] = c[2 * n + 1] * mc[n + 1];
+        n += 1;
+    }
+    (p0, p1)
+}
+
+const COEFFS: ([f64; N_SERIES], [f64; N_SERIES]) = series_coefficients();
+
+#[inline(always)]
+fn horner<T: Real>(c: &[f64; N_SERIES], t: T) -> T {
+    let mut acc = T::cst(c[N_SERIES - 1]);
+    for &ck in c[..N_SERIES - 1].iter().rev() {
+        acc = acc * t + ck;
+    }
+    acc
+}
+
+/// Bulirsch's `cel(kc, kc^2, a, b)` for the two pairs `(a, b) = (-1, 1)` and
+/// `(2, 0)` at once (the recursion is linear in `(a, b)`). `kc` in `(0, 1)`.
+#[inline(always)]
+fn cel_pair<T: Real>(kc0: T) -> (T, T) {
+    // Convergence test on the value part; quadratic convergence makes the
+    // result (and its derivative parts) exact to rounding once the relative
+    // step is below 1e-9.
+    const CA: f64 = 1e-9;
+    let mut kc = kc0;
+    let mut e = kc;
+    let mut m = T::cst(1.0);
+    let mut p = kc; // sqrt(p) with p = kc^2
+    let mut a1 = T::cst(-1.0);
+    let mut b1 = kc.recip(); // b / sqrt(p)
+    let mut a2 = T::cst(2.0);
+    let mut b2 = T::cst(0.0);
+    for _ in 0..64 {
+        let rp = p.recip();
+        let g = e * rp;
+        let f1 = a1;
+        a1 = a1 + b1 * rp;
+        b1 = (b1 + f1 * g) * 2.0;
+        let f2 = a2;
+        a2 = a2 + b2 * rp;
+        b2 = (b2 + f2 * g) * 2.0;
+        p = g + p;
+        let gm = m;
+        m = kc + m;
+        if (gm.re() - kc.re()).abs() <= gm.re() * CA {
+            break;
+        }
+        kc = e.sqrt() * 2.0;
+        e = kc * m;
+    }
+    let den = (m * (m + p)).recip() * core::f64::consts::FRAC_PI_2;
+    ((a1 * m + b1) * den, (a2 * m + b2) * den)
+}
+
+/// Result of the kernel: B per unit `mu0 I a / 2`, or the distance to the wire
+/// when the point is on it.
+pub(crate) enum Kernel<T> {
+    /// `[B_x, B_y, B_z] / (mu0 I a / 2)` in the local frame.
+    Field([T; 3]),
+    /// The point is within `WIRE_REL * a` of the wire; its distance.
+    OnWire(f64),
+}
+
+/// The loop kernel in the local frame (see the module docs). `a > 0`.
+#[inline(always)]
+pub(crate) fn loop_kernel<T: Real>(x: T, y: T, z: T, a: f64) -> Kernel<T> {
+    let s = x * x + y * y;
+    let z2 = z * z;
+    let u = s + z2 + a * a;
+    let ru = u.recip();
+    let tau = s * ru * ru * (4.0 * a * a);
+    if tau.re() < SERIES_TAU_MAX {
+        let p0 = horner(&COEFFS.0, tau);
+        let p1 = horner(&COEFFS.1, tau);
+        let u_m32 = ru * ru.sqrt();
+        let j0 = u_m32 * p0;
+        let h = u_m32 * ru * p1 * (2.0 * a);
+        let zh = z * h;
+        Kernel::Field([zh * x, zh * y, j0 * a - s * h])
+    } else {
+        let rho = s.sqrt();
+        let dr = -rho + a;
+        let alpha2 = dr * dr + z2;
+        if alpha2.re() <= (WIRE_REL * a) * (WIRE_REL * a) {
+            return Kernel::OnWire(alpha2.re().sqrt());
+        }
+        let rp = rho + a;
+        let beta2 = rp * rp + z2;
+        let kc = (alpha2 / beta2).sqrt();
+        let (c1, c01) = cel_pair(kc);
+        let pref = (beta2 * beta2.sqrt()).recip() * core::f64::consts::FRAC_2_PI;
+        let j1 = pref * c1;
+        let j01 = pref * c01;
+        let zh = z * j1 / rho;
+        Kernel::Field([zh * x, zh * y, j01 * a + dr * j1])
+    }
+}
+
+/// The field expansion of a kernel evaluated with [`Jet2`] components.
+#[allow(clippy::needless_range_loop, reason = "tensor indices read clearer")]
+pub(crate) fn expansion_from_jets(b: &[Jet2; 3]) -> FieldExpansion {
+    use crate::jet::SYM;
+    let mut e = FieldExpansion::zero();
+    for i in 0..3 {
+        e.b[i] = b[i].v;
+        for j in 0..3 {
+            e.gradient[i][j] = b[i].g[j];
+            for k in 0..3 {
+                e.second_gradient[i][j][k] = b[i].h[SYM[j][k]];
+            }
+        }
+    }
+    e
+}
+
+/// A single circular filament loop at the origin of its own frame.
+///
+/// Radius `radius` (m), in the plane `z = 0`, positive current counter-clockwise
+/// about `+z` (moment along `+z`). For loops elsewhere use [`crate::Coil`] with
+/// [`crate::Winding::Filament`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CircularLoop {
+    radius: f64,
+}
+
+impl CircularLoop {
+    /// A loop of the given radius (m); it must be finite and positive.
+    pub fn new(radius: f64) -> Result<Self, LevitationError> {
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(LevitationError::InvalidParameter {
+                owner: "circular loop".into(),
+                parameter: "radius",
+                value: radius,
+                valid: "the radius must be finite and > 0 m",
+            });
+        }
+        Ok(Self { radius })
+    }
+
+    /// The loop radius (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    fn owner(&self) -> String {
+        format!("circular loop of radius {} m", self.radius)
+    }
+
+    fn check(&self, point: [f64; 3], current: f64) -> Result<(), LevitationError> {
+        if !point.iter().all(|c| c.is_finite()) {
+            return Err(LevitationError::NonFinitePoint {
+                owner: self.owner(),
+                point,
+            });
+        }
+        if !current.is_finite() {
+            return Err(LevitationError::NonFiniteCurrent {
+                owner: self.owner(),
+                value: current,
+            });
+        }
+        Ok(())
+    }
+
+    fn on_wire(&self, point: [f64; 3], distance: f64) -> LevitationError {
+        LevitationError::OnWire {
+            owner: self.owner(),
+            point,
+            distance,
+            limit: WIRE_REL * self.radius,
+        }
+    }
+
+    /// Flux density B (T) at `point` (m) for `current` (A). O(1).
+    pub fn field(&self, point: [f64; 3], current: f64) -> Result<[f64; 3], LevitationError> {
+        self.check(point, current)?;
+        let scale = MU_0 * current * self.radius * 0.5;
+        match loop_kernel(point[0], point[1], point[2], self.radius) {
+            Kernel::Field(b) => Ok([b[0] * scale, b[1] * scale, b[2] * scale]),
+            Kernel::OnWire(d) => Err(self.on_wire(point, d)),
+        }
+    }
+
+    /// B at many points, written into `out` (same length as `points`).
+    /// O(points); fails if any point is on the wire. Above
+    /// [`crate::PARALLEL_MIN_POINTS`] points the work is split over the rayon
+    /// thread pool (chunks of 1024 points).
+    pub fn field_at_points(
+        &self,
+        points: &[[f64; 3]],
+        current: f64,
+        out: &mut [[f64; 3]],
+    ) -> Result<(), LevitationError> {
+        if points.len() != out.len() {
+            return Err(LevitationError::InvalidParameter {
+                owner: self.owner(),
+                parameter: "output length",
+                value: out.len() as f64,
+                valid: "the output slice must have one entry per point",
+            });
+        }
+        crate::par::for_each_point(points, out, |p| self.field(p, current))
+    }
+
+    /// B, `[dB]` and the second-order gradients at `point` for `current`,
+    /// exact to rounding (forward-mode automatic differentiation of the same
+    /// closed form). O(1), about 20 times the cost of [`Self::field`].
+    pub fn expansion(
+        &self,
+        point: [f64; 3],
+        current: f64,
+    ) -> Result<FieldExpansion, LevitationError> {
+        self.check(point, current)?;
+        let scale = MU_0 * current * self.radius * 0.5;
+        let [x, y, z] = [0, 1, 2].map(|i| Jet2::var(point[i], i));
+        match loop_kernel(x, y, z, self.radius) {
+            Kernel::Field(b) => Ok(expansion_from_jets(&b.map(|c| c * scale))),
+            Kernel::OnWire(d) => Err(self.on_wire(point, d)),
+        }
+    }
+}
