@@ -1,0 +1,124 @@
+//! Spec 2.12.2: specific load capacity, Table 2.3.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests"
+)]
+
+use ambkit_design::*;
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+/// α of the stators worked in 2.12.1, tolerance 1e-9 (closed forms).
+#[test]
+fn sec_2_12_2_alpha_matches_2_12_1_closed_forms() {
+    let s = 3f64.sqrt() / 2.0;
+    let c = (22.5f64).to_radians().cos();
+    let cases = [
+        (6, CoilArrangement::Independent, s),
+        (8, CoilArrangement::Independent, 0.5 + 2f64.sqrt() / 2.0),
+        (8, CoilArrangement::HorseshoePaired, c),
+        (
+            12,
+            CoilArrangement::Independent,
+            (1.0 + 3f64.sqrt() + 1.0) / 2.0,
+        ),
+    ];
+    for (n, arr, want) in cases {
+        let f = capacity_factor(n, arr).unwrap();
+        assert!(
+            close(f.alpha, want, 1e-9),
+            "{n} {arr:?}: {} vs {want}",
+            f.alpha
+        );
+        assert!(
+            f.alignment_residual < 1e-9,
+            "pattern must be aligned: {}",
+            f.alignment_residual
+        );
+    }
+}
+
+/// The 12-leg, f_i = 0.75 example: f_c = 0.364 (printed, 3 digits), d_j l_j = 26.97 cm²,
+/// 5.19 cm square journal, 0.74 MPa. Exact: f_c = 1.8660 sin(π 0.75/12) = 0.364035.
+#[test]
+fn sec_2_12_2_twelve_leg_example() {
+    let fc = specific_capacity(12, 0.75, CoilArrangement::Independent).unwrap();
+    assert!(close(fc, 0.364, 5e-4), "{fc}");
+    assert!(close(
+        fc,
+        1.866_025_403_784_438_6 * (std::f64::consts::PI * 0.75 / 12.0).sin(),
+        1e-9
+    ));
+    let area = required_journal_area(2000.0, fc, 1.6).unwrap();
+    assert!(close(area * 1e4, 26.97, 0.01), "{}", area * 1e4); // exact 26.968 cm²
+    assert!(close(area.sqrt() * 100.0, 5.19, 0.005));
+    assert!(close(2000.0 / area / 1e6, 0.74, 0.005)); // 0.7416 MPa
+}
+
+/// A_g is the projected pole face d_j l_j sin(π f_i/n), not the printed cos(π f_i/n):
+/// only sin reproduces f_c = 0.364, and only sin keeps f_c below the pressure bound
+/// f_i/2 (as n → ∞ the printed cos would give f_c = α(n) → ∞).
+#[test]
+fn sec_2_12_2_pole_area_uses_sin_not_cos() {
+    let alpha = capacity_factor(12, CoilArrangement::Independent)
+        .unwrap()
+        .alpha;
+    let with_cos = alpha * (std::f64::consts::PI * 0.75 / 12.0).cos();
+    assert!(
+        close(with_cos, 1.8302, 1e-4),
+        "printed formula would give {with_cos}, not 0.364"
+    );
+    for n in [8, 12, 16, 20, 40] {
+        let fc = specific_capacity(n, 0.75, CoilArrangement::Independent).unwrap();
+        assert!(fc < 0.375 && fc > 0.34, "{n}: {fc}");
+    }
+    let fc40 = specific_capacity(40, 0.5, CoilArrangement::Independent).unwrap();
+    assert!(close(fc40, specific_capacity_limit(0.5).unwrap(), 2e-3));
+}
+
+/// Table 2.3 regenerated (values were held out; computed, 4 digits shown in the report).
+#[test]
+fn sec_2_12_2_table_2_3_generated() {
+    let t = table_2_3().unwrap();
+    assert_eq!(t.rows.len(), 12);
+    assert_eq!(t.columns.len(), 4);
+    let row = |n: usize| t.rows.iter().find(|r| r.n_poles == Some(n)).unwrap();
+    assert!(close(row(3).values[0].unwrap(), 0.1875, 1e-6)); // 0.375 sin(π/6)
+    assert!(row(3).values[2].is_none() && row(7).values[3].is_none());
+    assert!(close(row(12).values[1].unwrap(), 0.364035, 1e-5));
+    assert!(close(
+        row(8).values[2].unwrap(),
+        (22.5f64).to_radians().cos() * (std::f64::consts::PI / 16.0).sin(),
+        1e-9
+    ));
+    let inf = t.rows.last().unwrap();
+    assert_eq!(inf.n_poles, None);
+    assert_eq!(
+        inf.values,
+        vec![Some(0.25), Some(0.375), Some(0.25), Some(0.375)]
+    );
+}
+
+#[test]
+fn sec_2_12_2_bad_iron_ratio_is_an_error() {
+    for f in [0.0, 1.0, -0.2, 1.5, f64::NAN] {
+        let e = specific_capacity(8, f, CoilArrangement::Independent).unwrap_err();
+        assert!(e.to_string().contains("iron_ratio"), "{e}");
+    }
+    assert!(capacity_factor(7, CoilArrangement::HorseshoePaired).is_err());
+    assert!(capacity_factor(2, CoilArrangement::Independent).is_err());
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    /// f_c never exceeds the pressure bound f_i/2 … and grows with the iron ratio.
+    #[test]
+    fn specific_capacity_bounded(n in 3usize..=16, f in 0.05f64..0.95) {
+        let fc = specific_capacity(n, f, CoilArrangement::Independent).unwrap();
+        proptest::prop_assert!(fc > 0.0 && fc <= f / 2.0 + 1e-12);
+    }
+}
