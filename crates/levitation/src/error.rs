@@ -108,4 +108,53 @@ pub enum LevitationError {
     /// An array was given no coils.
     #[error("a coil array needs at least one coil")]
     EmptyArray,
+    /// The levitated core overlaps a coil (inside its bore or its winding).
+    #[error(
+        "the core (centroid {centroid:?} m) reaches into coil {coil}: {reason}; the core must sit wholly outside every coil"
+    )]
+    CoreInsideCoil {
+        /// The coil, `#n 'name'`.
+        coil: String,
+        /// The core centroid (m).
+        centroid: [f64; 3],
+        /// Which core point lies inside which part of the coil.
+        reason: String,
+    },
+    /// The K matrix of eq. 54 (or eq. 60 at a yaw angle) does not have full row
+    /// rank: some field combination the core needs cannot be produced.
+    #[error(
+        "the coil array cannot produce {missing} at the core{at}: the K matrix of eq. 54 has rank {rank} < {required} (smallest scaled singular value {sigma_min:e} vs largest {sigma_max:e}); {consequence}"
+    )]
+    RankDeficient {
+        /// Rank found.
+        rank: usize,
+        /// Rank required (6).
+        required: usize,
+        /// The missing field component, or combination, in the paper's symbols.
+        missing: String,
+        /// What the missing component controls.
+        consequence: String,
+        /// Where (e.g. `" at yaw 30 deg"`), empty at the nominal pose.
+        at: String,
+        /// Smallest singular value of the row-scaled K.
+        sigma_min: f64,
+        /// Largest singular value of the row-scaled K.
+        sigma_max: f64,
+    },
+    /// A linear-algebra step (SVD, eigenvalues, LQR) failed.
+    #[error("{context}: {source}")]
+    Linear {
+        /// What was being computed.
+        context: String,
+        /// The underlying failure.
+        source: ambkit_lti::LtiError,
+    },
+    /// A numerical step produced no usable result.
+    #[error("{context}: {reason}")]
+    Numerical {
+        /// What was being computed.
+        context: String,
+        /// Why it failed.
+        reason: String,
+    },
 }

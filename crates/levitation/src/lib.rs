@@ -15,6 +15,16 @@
 //!   exact (forward-mode automatic differentiation, never finite differences),
 //! * [`MagnetCore`]: the cylinder magnetized across its axis, with `v`, `m_c`,
 //!   inertias and `c_z`,
+//! * [`Suspension`] (array + core + gravity, checked) and [`LinearModel`]: the
+//!   K matrices, equilibrium currents `I_o` (generalized inverse, or weighted),
+//!   `A` (eq. 39 with `W2`) and `B` (eq. 48) in the state order of eq. 30, at any
+//!   yaw angle; rank deficiency names the field that cannot be produced,
+//! * [`volume_wrench`]: force and torque by volume integration over the core
+//!   in the exact field (the independent check of eqs. 11-23),
+//! * [`yaw_sweep`]: equilibrium currents versus yaw (eq. 60), limits, the
+//!   exact yaw torque the paper ignores,
+//! * [`open_loop_analysis`], [`design_lqr`]: unstable axes, controllability,
+//!   LQR and the closed loop,
 //! * [`LevitationError`]: every failure, naming the coil and point.
 //!
 //! All quantities are SI; `mu0` is [`MU_0`] = `4 pi 1e-7` H/m.
@@ -25,6 +35,10 @@
 
 mod array;
 mod coil;
+mod control;
+mod linear_model;
+mod volume;
+mod yaw;
 
 mod error;
 mod field;
@@ -36,9 +50,19 @@ mod quadrature;
 
 pub use array::{CoilArray, CoilDesign, Ring};
 pub use coil::{Coil, DEFAULT_QUADRATURE_TOLERANCE, MAX_QUADRATURE_NODES, Pose, Winding};
+pub use control::{
+    LqrDesign, LqrWeights, OpenLoopAnalysis, OpenLoopMode, design_lqr, open_loop_analysis,
+};
 pub use error::LevitationError;
 pub use field::{FieldExpansion, MU_0};
 pub use filament::CircularLoop;
+pub use linear_model::{
+    CONTROLLED_EFFECTS, CONTROLLED_FIELDS, CurrentWeighting, EquilibriumSolution, KMatrices,
+    LinearModel, Rotation, STATE_NAMES, Suspension, Wrench, controlled_components, euler_321,
+    paper_wrench, rotate_expansion,
+};
 pub use magnet::MagnetCore;
 pub use par::PARALLEL_MIN_POINTS;
 pub use quadrature::gauss_legendre;
+pub use volume::{CorePose, VolumeQuadrature, volume_wrench};
+pub use yaw::{YawOptions, YawPoint, YawSweep, eq60_rows, equilibrium_at_yaw, yaw_sweep};
