@@ -1,117 +1,213 @@
 //! Banded LU with partial pivoting and sparse row products, for the shift-invert
-//! eigensolver. Rotor matrices from chained beam elements have half-bandwidth 7, so a
-//! solve costs O(n b) and a factorization O(n b^2) instead of O(n^3).
+//! eigensolver and its Newton polish. Rotor matrices from chained beam elements have
+//! half-bandwidth 7, so a solve costs O(n b) and a factorization O(n b^2) instead of
+//! O(n^3). The LU is generic over real and complex scalars ([`Scalar`]).
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use faer::Mat;
+use num_complex::Complex64;
 
 use crate::error::{Result, RotorError};
 
-/// Lower and upper bandwidth of a dense square matrix (exact zeros outside the band).
-pub(crate) fn bandwidth(a: &Mat<f64>) -> (usize, usize) {
-    let (mut kl, mut ku) = (0, 0);
-    for j in 0..a.ncols() {
-        for i in 0..a.nrows() {
-            if a[(i, j)] != 0.0 {
-                if i > j {
-                    kl = kl.max(i - j);
-                } else {
-                    ku = ku.max(j - i);
-                }
-            }
-        }
+/// A field the band LU works in: `f64` or `Complex64`.
+pub(crate) trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + From<f64>
+{
+    /// Modulus.
+    fn mag(self) -> f64;
+    /// Squared modulus (no square root: for pivot search).
+    fn mag2(self) -> f64;
+    /// `self * s` for a real `s`.
+    fn scale(self, s: f64) -> Self;
+}
+
+impl Scalar for f64 {
+    #[inline]
+    fn mag(self) -> f64 {
+        self.abs()
     }
-    (kl, ku)
+    #[inline]
+    fn mag2(self) -> f64 {
+        self * self
+    }
+    #[inline]
+    fn scale(self, s: f64) -> Self {
+        self * s
+    }
+}
+
+impl Scalar for Complex64 {
+    #[inline]
+    fn mag(self) -> f64 {
+        self.norm()
+    }
+    #[inline]
+    fn mag2(self) -> f64 {
+        self.norm_sqr()
+    }
+    #[inline]
+    fn scale(self, s: f64) -> Self {
+        self * s
+    }
 }
 
 /// LU factors of a band matrix in LAPACK `gbtrf` layout (column-major band storage,
 /// row interchanges applied as they occur).
-pub(crate) struct BandLu {
+pub(crate) struct BandLu<T> {
     n: usize,
     kl: usize,
     ku: usize,
     ld: usize,
-    ab: Vec<f64>,
+    ab: Vec<T>,
     piv: Vec<usize>,
 }
 
-impl BandLu {
+impl<T: Scalar> BandLu<T> {
     #[inline]
     fn idx(&self, i: usize, j: usize) -> usize {
         // row offset kl + ku + i - j, always in [0, 2 kl + ku]
         (self.kl + self.ku + i - j) + j * self.ld
     }
 
-    /// Factors the square matrix `a` with bandwidths `(kl, ku)`; `what` names it in errors.
-    ///
-    /// Cost: O(n kl (kl + ku)).
-    pub(crate) fn factor(a: &Mat<f64>, kl: usize, ku: usize, what: &str) -> Result<Self> {
-        let n = a.nrows();
+    fn empty(n: usize, kl: usize, ku: usize) -> Self {
         let ld = 2 * kl + ku + 1;
-        let mut lu = Self {
+        Self {
             n,
             kl,
             ku,
             ld,
-            ab: vec![0.0; ld * n],
+            ab: vec![T::from(0.0); ld * n],
             piv: vec![0; n],
-        };
-        let scale = (0..n)
-            .map(|j| (0..n).map(|i| a[(i, j)].abs()).fold(0.0, f64::max))
-            .fold(0.0, f64::max);
+        }
+    }
+
+    /// Factors the square matrix `a` with bandwidths `(kl, ku)`; `what` names it in errors.
+    ///
+    /// Cost: O(n^2) to read the dense matrix plus O(n kl (kl + ku)).
+    #[cfg(test)]
+    pub(crate) fn factor(a: &Mat<f64>, kl: usize, ku: usize, what: &str) -> Result<Self>
+    where
+        T: From<f64>,
+    {
+        let n = a.nrows();
+        let mut lu = Self::empty(n, kl, ku);
         for j in 0..n {
             let lo = j.saturating_sub(ku);
             let hi = (j + kl).min(n - 1);
             for i in lo..=hi {
                 let k = lu.idx(i, j);
-                lu.ab[k] = a[(i, j)];
+                lu.ab[k] = T::from(a[(i, j)]);
             }
         }
+        let scale = lu.ab.iter().map(|v| v.mag()).fold(0.0, f64::max);
+        lu.factor_in_place(scale)
+            .map_err(|(pivot, value)| RotorError::Singular {
+                what: what.to_string(),
+                pivot,
+                size: n,
+                value,
+            })?;
+        Ok(lu)
+    }
+
+    /// Factors `sum_k c_k A_k` for sparse `A_k` sharing the bandwidths `(kl, ku)`, filled
+    /// straight into band storage. Cost O(nnz) to fill plus O(n kl (kl + ku)).
+    ///
+    /// With `strict`, a pivot below `n eps max|a_ij|` is an error (the matrix is singular
+    /// to working precision); without, only an exactly zero or non-finite pivot is (for
+    /// inverse iteration, which wants nearly singular matrices).
+    pub(crate) fn factor_combination(
+        n: usize,
+        kl: usize,
+        ku: usize,
+        terms: &[(&Csr, T)],
+        strict: bool,
+        what: &dyn Fn() -> String,
+    ) -> Result<Self> {
+        let mut lu = Self::empty(n, kl, ku);
+        for (a, c) in terms {
+            for i in 0..n {
+                for k in a.start[i]..a.start[i + 1] {
+                    let p = lu.idx(i, a.col[k]);
+                    lu.ab[p] = lu.ab[p] + c.scale(a.val[k]);
+                }
+            }
+        }
+        let scale = if strict {
+            lu.ab.iter().map(|v| v.mag()).fold(0.0, f64::max)
+        } else {
+            0.0
+        };
+        lu.factor_in_place(scale)
+            .map_err(|(pivot, value)| RotorError::Singular {
+                what: what(),
+                pivot,
+                size: n,
+                value,
+            })?;
+        Ok(lu)
+    }
+
+    /// LU in place; a pivot at or below `n eps scale` fails with its `(index, value)`.
+    fn factor_in_place(&mut self, scale: f64) -> std::result::Result<(), (usize, f64)> {
+        let n = self.n;
+        let (kl, ku) = (self.kl, self.ku);
         for j in 0..n {
             let last = (j + kl).min(n - 1);
             let mut p = j;
-            let mut best = lu.ab[lu.idx(j, j)].abs();
+            let mut best = self.ab[self.idx(j, j)].mag2();
             for i in j + 1..=last {
-                let v = lu.ab[lu.idx(i, j)].abs();
+                let v = self.ab[self.idx(i, j)].mag2();
                 if v > best {
                     best = v;
                     p = i;
                 }
             }
-            lu.piv[j] = p;
-            if best <= f64::EPSILON * scale * (n as f64) || !best.is_finite() {
-                return Err(RotorError::Singular {
-                    what: what.to_string(),
-                    pivot: j,
-                    size: n,
-                    value: best,
-                });
+            self.piv[j] = p;
+            let best = best.sqrt();
+            if best <= f64::EPSILON * scale * (n as f64) || best == 0.0 || !best.is_finite() {
+                return Err((j, best));
             }
             let cmax = (j + kl + ku).min(n - 1);
             if p != j {
                 for c in j..=cmax {
-                    let (x, y) = (lu.idx(j, c), lu.idx(p, c));
-                    lu.ab.swap(x, y);
+                    let (x, y) = (self.idx(j, c), self.idx(p, c));
+                    self.ab.swap(x, y);
                 }
             }
-            let pivot = lu.ab[lu.idx(j, j)];
-            for i in j + 1..=last {
-                let kij = lu.idx(i, j);
-                let l = lu.ab[kij] / pivot;
-                lu.ab[kij] = l;
-                if l != 0.0 {
-                    for c in j + 1..=cmax {
-                        let (a_jc, a_ic) = (lu.idx(j, c), lu.idx(i, c));
-                        lu.ab[a_ic] -= l * lu.ab[a_jc];
-                    }
+            let pivot = self.ab[self.idx(j, j)];
+            let inv = T::from(1.0) / pivot;
+            // column j below the diagonal: contiguous at d + 1 ..= d + (last - j)
+            let d = self.idx(j, j);
+            let len = last - j;
+            for k in 1..=len {
+                self.ab[d + k] = self.ab[d + k] * inv;
+            }
+            // rank-1 update of columns j+1..=cmax, each a contiguous run of `len` rows
+            for c in j + 1..=cmax {
+                let top = self.idx(j, c);
+                // the L column [d+1, d+len] lies before the target run [top+1, top+len]
+                let (head, tail) = self.ab.split_at_mut(top + 1);
+                let ajc = head[top];
+                let lcol = &head[d + 1..d + 1 + len];
+                for (a, &l) in tail[..len].iter_mut().zip(lcol) {
+                    *a = *a - l * ajc;
                 }
             }
         }
-        Ok(lu)
+        Ok(())
     }
 
     /// Solves `A x = b` in place. Cost: O(n (2 kl + ku)).
     #[allow(clippy::needless_range_loop, reason = "band indices")]
-    pub(crate) fn solve_in_place(&self, b: &mut [f64]) {
+    pub(crate) fn solve_in_place(&self, b: &mut [T]) {
         let n = self.n;
         for j in 0..n {
             let p = self.piv[j];
@@ -119,31 +215,34 @@ impl BandLu {
                 b.swap(j, p);
             }
             let bj = b[j];
-            if bj != 0.0 {
+            if bj.mag2() != 0.0 {
                 for i in j + 1..=(j + self.kl).min(n - 1) {
-                    b[i] -= self.ab[self.idx(i, j)] * bj;
+                    b[i] = b[i] - self.ab[self.idx(i, j)] * bj;
                 }
             }
         }
         for j in (0..n).rev() {
-            b[j] /= self.ab[self.idx(j, j)];
+            b[j] = b[j] / self.ab[self.idx(j, j)];
             let bj = b[j];
             let lo = j.saturating_sub(self.kl + self.ku);
             for i in lo..j {
-                b[i] -= self.ab[self.idx(i, j)] * bj;
+                b[i] = b[i] - self.ab[self.idx(i, j)] * bj;
             }
         }
     }
 }
 
-/// A sparse matrix in compressed rows, for products with banded rotor matrices.
+/// A sparse square matrix in compressed rows, for products with banded rotor matrices.
+#[derive(Debug, Clone)]
 pub(crate) struct Csr {
+    n: usize,
     start: Vec<usize>,
     col: Vec<usize>,
     val: Vec<f64>,
 }
 
 impl Csr {
+    /// The nonzeros of a dense square matrix. Cost O(n^2).
     pub(crate) fn from_dense(a: &Mat<f64>) -> Self {
         let mut start = vec![0];
         let (mut col, mut val) = (Vec::new(), Vec::new());
@@ -157,17 +256,88 @@ impl Csr {
             }
             start.push(col.len());
         }
-        Self { start, col, val }
+        Self {
+            n: a.nrows(),
+            start,
+            col,
+            val,
+        }
+    }
+
+    /// From `(row, col, value)` triplets (duplicates summed, exact zeros kept out).
+    /// Cost O(t log t) for t triplets.
+    pub(crate) fn from_triplets(n: usize, mut t: Vec<(usize, usize, f64)>) -> Self {
+        t.sort_unstable_by_key(|&(i, j, _)| (i, j));
+        let mut start = vec![0; n + 1];
+        let (mut col, mut val): (Vec<usize>, Vec<f64>) = (Vec::new(), Vec::new());
+        let mut rows: Vec<usize> = Vec::new();
+        let mut prev: Option<(usize, usize)> = None;
+        for (i, j, v) in t {
+            if prev == Some((i, j)) {
+                if let Some(last) = val.last_mut() {
+                    *last += v;
+                }
+                continue;
+            }
+            prev = Some((i, j));
+            rows.push(i);
+            col.push(j);
+            val.push(v);
+        }
+        // drop exact zeros (e.g. cancelled or all-zero blocks)
+        let mut keep_r = Vec::with_capacity(rows.len());
+        let mut keep_c = Vec::with_capacity(rows.len());
+        let mut keep_v = Vec::with_capacity(rows.len());
+        for ((r, c), v) in rows.into_iter().zip(col).zip(val) {
+            if v != 0.0 {
+                keep_r.push(r);
+                keep_c.push(c);
+                keep_v.push(v);
+            }
+        }
+        for &r in &keep_r {
+            start[r + 1] += 1;
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        Self {
+            n,
+            start,
+            col: keep_c,
+            val: keep_v,
+        }
+    }
+
+    /// Dimension.
+    pub(crate) fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Lower and upper bandwidth (exact zeros are not stored).
+    pub(crate) fn bandwidth(&self) -> (usize, usize) {
+        let (mut kl, mut ku) = (0, 0);
+        for i in 0..self.n {
+            for k in self.start[i]..self.start[i + 1] {
+                let j = self.col[k];
+                if i > j {
+                    kl = kl.max(i - j);
+                } else {
+                    ku = ku.max(j - i);
+                }
+            }
+        }
+        (kl, ku)
     }
 
     /// `y += s A x`.
-    pub(crate) fn mul_add(&self, x: &[f64], s: f64, y: &mut [f64]) {
+    pub(crate) fn mul_add<T: Scalar>(&self, x: &[T], s: T, y: &mut [T]) {
         for (i, yi) in y.iter_mut().enumerate() {
-            let mut acc = 0.0;
+            let mut acc = T::from(0.0);
             for k in self.start[i]..self.start[i + 1] {
-                acc += self.val[k] * x[self.col[k]];
+                acc = acc + x[self.col[k]].scale(self.val[k]);
             }
-            *yi += s * acc;
+            *yi = *yi + s * acc;
         }
     }
 }
@@ -190,12 +360,13 @@ mod tests {
                 1.0 + 0.3 * (i * 7 + j * 3) as f64 % 1.7
             }
         });
-        let (kl, ku) = bandwidth(&a);
+        let csr = Csr::from_dense(&a);
+        let (kl, ku) = csr.bandwidth();
         assert_eq!((kl, ku), (2, 2));
-        let lu = BandLu::factor(&a, kl, ku, "test").unwrap();
+        let lu = BandLu::<f64>::factor(&a, kl, ku, "test").unwrap();
         let x: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 2.0).collect();
         let mut b = vec![0.0; n];
-        Csr::from_dense(&a).mul_add(&x, 1.0, &mut b);
+        csr.mul_add(&x, 1.0, &mut b);
         lu.solve_in_place(&mut b);
         for i in 0..n {
             assert!(
@@ -205,5 +376,27 @@ mod tests {
                 x[i]
             );
         }
+        // complex combination a + i a = (1 + i) a
+        let lc = BandLu::<Complex64>::factor_combination(
+            n,
+            kl,
+            ku,
+            &[(&csr, Complex64::new(1.0, 1.0))],
+            true,
+            &|| "test".into(),
+        )
+        .unwrap();
+        let mut bc = vec![Complex64::new(0.0, 0.0); n];
+        let xc: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, -v)).collect();
+        csr.mul_add(&xc, Complex64::new(1.0, 1.0), &mut bc);
+        lc.solve_in_place(&mut bc);
+        for i in 0..n {
+            assert!((bc[i] - xc[i]).norm() < 1e-11);
+        }
+        let t = Csr::from_triplets(3, vec![(0, 1, 2.0), (2, 0, 1.0), (0, 1, 1.0), (1, 1, 0.0)]);
+        assert_eq!(t.bandwidth(), (2, 1));
+        let mut y = vec![0.0; 3];
+        t.mul_add(&[1.0, 1.0, 1.0], 1.0, &mut y);
+        assert_eq!(y, vec![3.0, 0.0, 1.0]);
     }
 }

@@ -9,10 +9,10 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 use num_complex::Complex64;
 
-use crate::banded::{BandLu, Csr, bandwidth};
+use crate::banded::BandLu;
 use crate::element::{X, Y};
 use crate::error::{Result, RotorError};
-use crate::rotor::{Rotor, RotorMatrices};
+use crate::rotor::{Rotor, RotorMatrices, SparseMatrices};
 
 /// How the eigenproblem is solved.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -23,8 +23,11 @@ pub enum EigenMethod {
     /// Cost about 25 (2n)^3 flops for n free DOFs.
     Dense,
     /// The eigenvalues nearest `shift` (rad/s, real) by block shift-invert Krylov
-    /// iteration with banded LU of `K + s D + s^2 M`; cost O(n b^2) to factor plus
-    /// O(n m^2) for a subspace of m vectors (m about 4-8 x the modes wanted).
+    /// iteration with banded LU of `K + s D + s^2 M`, stopped once the wanted Ritz
+    /// values settle to 1e-3, then each wanted mode polished by Newton's method on
+    /// `(K + lambda D + lambda^2 M) v = 0` to rounding level; cost O(n b^2) per
+    /// factorization, O(n m^2 + m^3) for a subspace of m vectors (m about 4-5 x the
+    /// modes wanted) and about two complex banded LUs per mode.
     ShiftInvert {
         /// The real shift `s`, rad/s; ROSS uses 1. Must not be an eigenvalue.
         shift: f64,
@@ -141,14 +144,103 @@ pub fn state_matrix(matrices: &RotorMatrices) -> Result<Mat<f64>> {
 /// Errors: `count` 0; a mass matrix that is not positive definite; the shift is an
 /// eigenvalue; the eigensolver does not converge.
 pub fn damped_modes(rotor: &Rotor, speed: f64, options: &DampedModeOptions) -> Result<DampedModes> {
-    damped_modes_of(&rotor.matrices(speed), options)
+    let n = rotor.free_dofs().len();
+    match resolve(options, n)? {
+        EigenMethod::ShiftInvert { shift } => {
+            let sp = rotor.sparse_matrices(speed);
+            let pairs = shift_invert(
+                &sp,
+                shift,
+                want(options, n),
+                options.count,
+                options.min_magnitude,
+            )?;
+            Ok(finish(pairs, speed, &sp.free, sp.ndof, options))
+        }
+        _ => {
+            let mat = rotor.matrices(speed);
+            let pairs = dense(&mat)?;
+            Ok(finish(pairs, speed, &mat.free, mat.ndof, options))
+        }
+    }
 }
 
 /// [`damped_modes`] for matrices already assembled (e.g. with AMB terms added).
+///
+/// Same errors and cost as [`damped_modes`], plus O(n^2) to read the dense matrices.
 pub fn damped_modes_of(
     matrices: &RotorMatrices,
     options: &DampedModeOptions,
 ) -> Result<DampedModes> {
+    let n = matrices.m.nrows();
+    let pairs = match resolve(options, n)? {
+        EigenMethod::ShiftInvert { shift } => shift_invert(
+            &matrices.to_sparse(),
+            shift,
+            want(options, n),
+            options.count,
+            options.min_magnitude,
+        )?,
+        _ => dense(matrices)?,
+    };
+    Ok(finish(
+        pairs,
+        matrices.speed,
+        &matrices.free,
+        matrices.ndof,
+        options,
+    ))
+}
+
+/// Continues `previous` modes (from a nearby speed of the same rotor) to `speed` by
+/// Newton's method from `seeds` (one eigenvalue guess per previous mode, e.g. the
+/// previous eigenvalues or an extrapolation) and the previous shapes, without a Krylov
+/// stage (one to three complex banded LUs per mode). The modes come back in the order
+/// of `previous`. `None` when a mode fails to converge, moves more than `jump`
+/// (relative) from its seed, changes shape (MAC with its previous shape below
+/// `min_mac`), leaves the upper half plane or lands on another mode's eigenvalue: then
+/// a full solve is needed.
+///
+/// Cost: O(modes n b^2).
+pub(crate) fn continue_modes(
+    rotor: &Rotor,
+    speed: f64,
+    previous: &[DampedMode],
+    seeds: &[Complex64],
+    jump: f64,
+    min_mac: f64,
+) -> Option<Vec<DampedMode>> {
+    let sp = rotor.sparse_matrices(speed);
+    let (kl, ku) = [sp.m.bandwidth(), sp.k.bandwidth(), sp.d.bandwidth()]
+        .into_iter()
+        .fold((0, 0), |(a, b), (c, d)| (a.max(c), b.max(d)));
+    let mut rng = 0x5EED_u64;
+    let mut out: Vec<DampedMode> = Vec::with_capacity(previous.len());
+    for (p, &seed) in previous.iter().zip(seeds) {
+        let start: Vec<Complex64> = sp.free.iter().map(|&g| p.shape[g]).collect();
+        let (l, v) = newton_polish(&sp, kl, ku, seed, Some(&start), jump, &mut rng)?;
+        if crate::campbell::mac(&start, &v) < min_mac || l.im < 0.0 {
+            return None;
+        }
+        if out
+            .iter()
+            .any(|o| (o.eigenvalue - l).norm() <= DUPLICATE * l.norm())
+        {
+            return None;
+        }
+        out.push(make_mode(l, &v, &sp.free, sp.ndof));
+    }
+    Some(out)
+}
+
+/// Eigenvalues to compute: room for the conjugates and a margin of two pairs (dropped
+/// rigid modes, pairs split at the boundary).
+fn want(options: &DampedModeOptions, n: usize) -> usize {
+    (2 * options.count + 4).min(2 * n)
+}
+
+/// Checks the options and picks the solver for `n` free DOFs.
+fn resolve(options: &DampedModeOptions, n: usize) -> Result<EigenMethod> {
     if options.count == 0 {
         return Err(RotorError::InvalidOption {
             option: "count",
@@ -163,32 +255,35 @@ pub fn damped_modes_of(
             valid: "finite and >= 0".into(),
         });
     }
-    let n = matrices.m.nrows();
     let method = match options.method {
         EigenMethod::Auto if 2 * n > 200 => EigenMethod::ShiftInvert { shift: 1.0 },
         EigenMethod::Auto => EigenMethod::Dense,
         m => m,
     };
-    let pairs = match method {
-        EigenMethod::ShiftInvert { shift } => {
-            if !shift.is_finite() {
-                return Err(RotorError::InvalidOption {
-                    option: "shift",
-                    value: shift,
-                    valid: "finite".into(),
-                });
-            }
-            // Room for the conjugates and a margin of two pairs (dropped rigid modes,
-            // pairs split at the boundary).
-            let want = (2 * options.count + 4).min(2 * n);
-            shift_invert(matrices, shift, want)?
-        }
-        _ => dense(matrices)?,
-    };
+    if let EigenMethod::ShiftInvert { shift } = method
+        && !shift.is_finite()
+    {
+        return Err(RotorError::InvalidOption {
+            option: "shift",
+            value: shift,
+            valid: "finite".into(),
+        });
+    }
+    Ok(method)
+}
+
+/// Filters, post-processes and sorts the eigenpairs.
+fn finish(
+    pairs: Pairs,
+    speed: f64,
+    free: &[usize],
+    ndof: usize,
+    options: &DampedModeOptions,
+) -> DampedModes {
     let mut modes: Vec<DampedMode> = pairs
         .into_iter()
         .filter(|(l, _)| l.im >= 0.0 && l.norm() > options.min_magnitude)
-        .map(|(l, v)| make_mode(l, &v, matrices))
+        .map(|(l, v)| make_mode(l, &v, free, ndof))
         .collect();
     modes.sort_by(|a, b| {
         let ka = (a.wd <= 0.0, if a.wd > 0.0 { a.wd } else { a.wn }, a.wn);
@@ -196,10 +291,7 @@ pub fn damped_modes_of(
         ka.partial_cmp(&kb).unwrap_or(std::cmp::Ordering::Equal)
     });
     modes.truncate(options.count);
-    Ok(DampedModes {
-        speed: matrices.speed,
-        modes,
-    })
+    DampedModes { speed, modes }
 }
 
 type Pairs = Vec<(Complex64, Vec<Complex64>)>;
@@ -229,35 +321,76 @@ fn splitmix(state: &mut u64) -> f64 {
 /// Block size of the Krylov iteration: exceeds the multiplicity 2 of the isotropic
 /// x/y pairs.
 const BLOCK: usize = 4;
-/// Relative residual `|Op y - theta y| / |theta|` at which a Ritz pair is accepted.
-const TOL: f64 = 1e-11;
+/// The Krylov stage stops when every wanted Ritz value moved by at most this (relative)
+/// since the previous Rayleigh-Ritz. Its pairs only seed the Newton polish, which sets
+/// the final accuracy.
+const RITZ_TOL: f64 = 1e-3;
+/// A full subspace is still accepted (and polished) at this change.
+const RITZ_TOL_FULL: f64 = 1e-2;
+/// Newton converged when the eigenvalue moves by at most this times `|lambda|`.
+const NEWTON_TOL: f64 = 1e-14;
+/// A Newton step below this (relative) ends the iteration: Newton converges
+/// quadratically, so the new iterate is off by about the square of the step (1e-16).
+const NEWTON_QUAD: f64 = 1e-8;
+/// A Newton step below this (relative) that is not smaller than half the previous one
+/// is rounding noise: converged.
+const NEWTON_STALL: f64 = 1e-10;
+/// Newton steps per eigenpair at most.
+const NEWTON_STEPS: usize = 8;
+/// Inverse-iteration steps that give the starting vector of each Newton polish.
+const INVERSE_STEPS: usize = 3;
+/// A polished eigenvalue farther than this (relative) from its Ritz seed has jumped to
+/// another eigenvalue: the Krylov stage goes on.
+const NEWTON_JUMP: f64 = 1e-2;
+/// Two polished eigenvalues this close (relative) are the same eigenvalue...
+const DUPLICATE: f64 = 1e-10;
+/// ...which is an error of the seeds if they were farther apart than this (relative).
+const DISTINCT_SEEDS: f64 = 1e-4;
 
-/// Block shift-invert Krylov (block Arnoldi with full reorthogonalization and an
-/// explicit Rayleigh-Ritz projection) for the `want` eigenvalues nearest `shift`.
-fn shift_invert(mat: &RotorMatrices, shift: f64, want: usize) -> Result<Pairs> {
-    let n = mat.m.nrows();
+/// The `want` eigenvalues nearest `shift` with `Im lambda >= 0` among them polished.
+///
+/// Stage 1: block shift-invert Krylov (block Arnoldi with full reorthogonalization and
+/// explicit Rayleigh-Ritz at growing sizes, 25 % apart) on the state operator
+/// `(A - s I)^-1`, applied through the real banded LU of `Q(s) = K + s D + s^2 M`,
+/// until the wanted Ritz values change by less than [`RITZ_TOL`]. Stage 2: each wanted pair is refined by Newton's
+/// method (nonlinear inverse iteration) on the quadratic eigenproblem
+/// `Q(lambda) v = 0`: `Q(lambda_k) x = Q'(lambda_k) v_k`, `lambda_{k+1} = lambda_k -
+/// u^H v_k / u^H x`, with one complex banded LU per step, until `|lambda_{k+1} -
+/// lambda_k| <= 1e-14 |lambda|` or stagnates below 1e-10 at the rounding level. The Ritz residual of the non-normal state operator
+/// does not bound the eigenvalue error; the Newton step size does (quadratic
+/// convergence), which is why convergence is decided on it.
+///
+/// Cost: O(n b^2) per factorization (b the half-bandwidth, 7 for beams), O(n m^2) for
+/// the m Krylov vectors plus O(m^3) per Rayleigh-Ritz, and about two factorizations per
+/// polished mode.
+fn shift_invert(
+    sp: &SparseMatrices,
+    shift: f64,
+    want: usize,
+    keep: usize,
+    min_magnitude: f64,
+) -> Result<Pairs> {
+    let n = sp.m.n();
     let ns = 2 * n;
-    let d = mat.velocity_matrix();
-    // Q(s) = K + s D + s^2 M
-    let q = Mat::from_fn(n, n, |i, j| {
-        mat.k[(i, j)] + shift * d[(i, j)] + shift * shift * mat.m[(i, j)]
-    });
-    let (kl, ku) = bandwidth(&q);
-    let lu = BandLu::factor(
-        &q,
+    let (kl, ku) = [sp.m.bandwidth(), sp.k.bandwidth(), sp.d.bandwidth()]
+        .into_iter()
+        .fold((0, 0), |(a, b), (c, d)| (a.max(c), b.max(d)));
+    let lu = BandLu::<f64>::factor_combination(
+        n,
         kl,
         ku,
-        &format!("K + s D + s^2 M at the shift s = {shift}"),
+        &[(&sp.k, 1.0), (&sp.d, shift), (&sp.m, shift * shift)],
+        true,
+        &|| format!("K + s D + s^2 M at the shift s = {shift}"),
     )?;
-    let m_csr = Csr::from_dense(&mat.m);
-    let d_csr = Csr::from_dense(&d);
     // (A - s I)^-1 [b1; b2] = [q; b1 + s q], q = -Q^-1 (M b2 + (D + s M) b1)
-    let apply = |x: &[f64], out: &mut [f64]| {
+    let mut r = vec![0.0; n];
+    let mut apply = |x: &[f64], out: &mut [f64]| {
         let (b1, b2) = x.split_at(n);
-        let mut r = vec![0.0; n];
-        m_csr.mul_add(b2, 1.0, &mut r);
-        d_csr.mul_add(b1, 1.0, &mut r);
-        m_csr.mul_add(b1, shift, &mut r);
+        r.fill(0.0);
+        sp.m.mul_add(b2, 1.0, &mut r);
+        sp.d.mul_add(b1, 1.0, &mut r);
+        sp.m.mul_add(b1, shift, &mut r);
         lu.solve_in_place(&mut r);
         for i in 0..n {
             out[i] = -r[i];
@@ -271,18 +404,32 @@ fn shift_invert(mat: &RotorMatrices, shift: f64, want: usize) -> Result<Pairs> {
     let mut block = Mat::from_fn(ns, BLOCK.min(ns), |_, _| splitmix(&mut seed));
     let mut m = 0;
     let mut checks = 0;
+    let mut previous: Vec<Complex64> = Vec::new();
     let mut next_check = 2 * want;
+    let mut x = vec![0.0; ns];
+    let mut y = vec![0.0; ns];
     loop {
-        // orthonormalize the new block against V[:, :m] and itself, refilling deflated columns
+        // orthonormalize the new block against V[:, :m0] (two block passes, BLAS-3), then
+        // each column against the block's earlier columns, refilling deflated columns
         let cols = block.ncols().min(m_max - m);
-        for c in 0..cols {
+        let m0 = m;
+        let norms: Vec<f64> = (0..cols).map(|c| block.col(c).norm_l2()).collect();
+        if m0 > 0 {
+            for _ in 0..2 {
+                let vm = v.subcols(0, m0);
+                let coef = vm.transpose() * &block;
+                block -= vm * &coef;
+            }
+        }
+        for (c, &before) in norms.iter().enumerate().take(cols) {
             let mut col = block.subcols(c, 1).to_owned();
+            let mut from = m0;
+            let mut before = before;
             let mut tries = 0;
             loop {
-                let before = col.norm_l2();
                 for _ in 0..2 {
-                    if m > 0 {
-                        let vm = v.subcols(0, m);
+                    if m > from {
+                        let vm = v.subcols(from, m - from);
                         let coef = vm.transpose() * &col;
                         col -= vm * &coef;
                     }
@@ -303,9 +450,12 @@ fn shift_invert(mat: &RotorMatrices, shift: f64, want: usize) -> Result<Pairs> {
                     });
                 }
                 col = Mat::from_fn(ns, 1, |_, _| splitmix(&mut seed));
+                before = col.norm_l2();
+                from = 0;
             }
-            let x: Vec<f64> = (0..ns).map(|i| v[(i, m)]).collect();
-            let mut y = vec![0.0; ns];
+            for (i, xi) in x.iter_mut().enumerate() {
+                *xi = v[(i, m)];
+            }
             apply(&x, &mut y);
             for (i, yi) in y.iter().enumerate() {
                 w[(i, m)] = *yi;
@@ -316,82 +466,219 @@ fn shift_invert(mat: &RotorMatrices, shift: f64, want: usize) -> Result<Pairs> {
         if m >= next_check.min(ns) || full {
             next_check = m + (m / 4).max(BLOCK).next_multiple_of(BLOCK);
             checks += 1;
-            if let Some(pairs) = rayleigh_ritz(&v, &w, m, want, n, full)? {
-                return Ok(pairs
-                    .into_iter()
-                    .map(|(t, y)| (Complex64::new(shift, 0.0) + t.inv(), y))
-                    .collect());
+            let h = v.subcols(0, m).transpose() * w.subcols(0, m);
+            let values = ambkit_lti::eigen::eigenvalues(&h)?;
+            let prefix = wanted_prefix(&values, shift, keep, min_magnitude);
+            let tol = if full { RITZ_TOL_FULL } else { RITZ_TOL };
+            if (!previous.is_empty() && settled(&prefix, &previous, tol)) || full {
+                let seeds: Vec<Complex64> = prefix
+                    .iter()
+                    .map(|t| Complex64::new(shift, 0.0) + t.inv())
+                    .filter(|l| l.im >= 0.0)
+                    .collect();
+                if let Some(pairs) = polish_all(sp, kl, ku, &seeds, &mut seed) {
+                    return Ok(pairs);
+                }
             }
             if full {
                 return Err(RotorError::NoConvergence {
-                    algorithm: "shift-invert block Krylov",
+                    algorithm: "shift-invert block Krylov with Newton polish",
                     iterations: checks,
                     detail: format!("subspace of {m} vectors; use EigenMethod::Dense"),
                 });
             }
+            previous = prefix;
         }
         block = w.subcols(m - cols, cols).to_owned();
     }
 }
 
-/// Ritz pairs `(theta, displacement part of V y)` of the `want` largest `|theta|`, or
-/// `None` if one has not converged (unless `accept`).
-fn rayleigh_ritz(
-    v: &Mat<f64>,
-    w: &Mat<f64>,
-    m: usize,
-    want: usize,
-    n: usize,
-    accept: bool,
-) -> Result<Option<Pairs>> {
-    let vm = v.subcols(0, m);
-    let wm = w.subcols(0, m);
-    let h = vm.transpose() * wm;
-    let evd = ambkit_lti::eigen::eigen(&h)?;
-    let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&a, &b| {
-        evd.values[b]
-            .norm()
-            .partial_cmp(&evd.values[a].norm())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    let take = want.min(m);
-    let yr = Mat::from_fn(m, take, |i, k| evd.vectors[(i, order[k])].re);
-    let yi = Mat::from_fn(m, take, |i, k| evd.vectors[(i, order[k])].im);
-    let (vr, vi) = (vm * &yr, vm * &yi);
-    let (wr, wi) = (wm * &yr, wm * &yi);
-    let mut out = Vec::with_capacity(take);
-    for k in 0..take {
-        let t = evd.values[order[k]];
-        let mut res = 0.0;
-        for i in 0..v.nrows() {
-            let x = Complex64::new(vr[(i, k)], vi[(i, k)]);
-            let r = Complex64::new(wr[(i, k)], wi[(i, k)]) - t * x;
-            res += r.norm_sqr();
+/// Polishes every seed; `None` if one fails to converge, jumps away from its seed, or
+/// two distinct seeds land on the same eigenvalue (a Ritz value not yet resolved).
+fn polish_all(
+    sp: &SparseMatrices,
+    kl: usize,
+    ku: usize,
+    seeds: &[Complex64],
+    rng: &mut u64,
+) -> Option<Pairs> {
+    let mut out: Pairs = Vec::with_capacity(seeds.len());
+    for &s in seeds {
+        let (l, v) = newton_polish(sp, kl, ku, s, None, NEWTON_JUMP, rng)?;
+        for (k, (other, _)) in out.iter().enumerate() {
+            let close = (l - other).norm() <= DUPLICATE * l.norm();
+            let distinct_seeds = (s - seeds[k]).norm() > DISTINCT_SEEDS * s.norm();
+            if close && distinct_seeds {
+                return None;
+            }
         }
-        if res.sqrt() > TOL * t.norm() && !accept {
-            return Ok(None);
-        }
-        out.push((
-            t,
-            (0..n)
-                .map(|i| Complex64::new(vr[(i, k)], vi[(i, k)]))
-                .collect(),
-        ));
+        out.push((l, v));
     }
-    Ok(Some(out))
+    Some(out)
 }
 
-fn make_mode(lambda: Complex64, q: &[Complex64], mat: &RotorMatrices) -> DampedMode {
+/// `u^H v`.
+fn dot(u: &[Complex64], v: &[Complex64]) -> Complex64 {
+    u.iter()
+        .zip(v)
+        .fold(Complex64::new(0.0, 0.0), |acc, (a, b)| acc + a.conj() * b)
+}
+
+/// Newton's method on `Q(lambda) v = 0` from an eigenvalue seed (see [`shift_invert`]):
+/// the factorization of `Q(seed)` first gives the vector by [`INVERSE_STEPS`] steps of
+/// inverse iteration `v <- Q(seed)^-1 Q'(seed) v` from `start` (or a pseudo-random
+/// vector), then
+/// Newton steps refactor at each new `lambda` until the step is at most
+/// [`NEWTON_TOL`] `|lambda|` (or, below [`NEWTON_STALL`], stops shrinking: the rounding
+/// level of a non-normal problem). `None` if it does not converge in [`NEWTON_STEPS`] or
+/// moves farther than [`NEWTON_JUMP`] from the seed.
+///
+/// Cost: one complex banded LU, O(n b^2), per Newton step (usually 3), O(n b) per solve.
+fn newton_polish(
+    sp: &SparseMatrices,
+    kl: usize,
+    ku: usize,
+    seed: Complex64,
+    start: Option<&[Complex64]>,
+    jump: f64,
+    rng: &mut u64,
+) -> Option<(Complex64, Vec<Complex64>)> {
+    let n = sp.m.n();
+    let zero = Complex64::new(0.0, 0.0);
+    let one = Complex64::new(1.0, 0.0);
+    let factor = |l: Complex64| {
+        BandLu::<Complex64>::factor_combination(
+            n,
+            kl,
+            ku,
+            &[(&sp.k, one), (&sp.d, l), (&sp.m, l * l)],
+            false,
+            &String::new,
+        )
+    };
+    let dq = |l: Complex64, v: &[Complex64], y: &mut Vec<Complex64>| {
+        y.fill(zero);
+        sp.d.mul_add(v, one, y);
+        sp.m.mul_add(v, l * 2.0, y);
+    };
+    let mut v: Vec<Complex64> = match start {
+        Some(s) if s.len() == n => s.to_vec(),
+        _ => (0..n)
+            .map(|_| Complex64::new(splitmix(rng), splitmix(rng)))
+            .collect(),
+    };
+    let mut y = vec![zero; n];
+    let mut lambda = seed;
+    // an exactly zero pivot: the seed is an eigenvalue, inverse iteration uses a
+    // slightly perturbed copy
+    let lu = factor(seed)
+        .or_else(|_| factor(seed * (1.0 + 1e-12)))
+        .ok()?;
+    let inverse_steps = if start.is_some() { 1 } else { INVERSE_STEPS };
+    for _ in 0..inverse_steps {
+        dq(lambda, &v, &mut y);
+        lu.solve_in_place(&mut y);
+        let norm = dot(&y, &y).re.sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        for (vi, &yi) in v.iter_mut().zip(&y) {
+            *vi = yi / norm;
+        }
+    }
+    let mut lu = Some(lu);
+    let mut converged = false;
+    let mut last = f64::INFINITY;
+    for _ in 0..NEWTON_STEPS {
+        let fac = match lu.take() {
+            Some(f) => f,
+            None => match factor(lambda) {
+                Ok(f) => f,
+                Err(_) => {
+                    // Q(lambda) singular to working precision: lambda is an eigenvalue
+                    converged = true;
+                    break;
+                }
+            },
+        };
+        // u = v_k, so u^H v_k = |v_k|^2
+        let uv = dot(&v, &v);
+        dq(lambda, &v, &mut y);
+        fac.solve_in_place(&mut y);
+        let denom = dot(&v, &y);
+        if denom.norm() == 0.0 || !denom.is_finite() {
+            converged = true;
+            break;
+        }
+        let step = uv / denom;
+        let size = step.norm() / lambda.norm().max(f64::MIN_POSITIVE);
+        lambda -= step;
+        let norm = dot(&y, &y).re.sqrt();
+        for (vi, &yi) in v.iter_mut().zip(&y) {
+            *vi = yi / norm;
+        }
+        // converged: a step below NEWTON_QUAD leaves an error of order its square
+        // (quadratic convergence), or the steps stagnate at the rounding level
+        if size <= NEWTON_TOL || size <= NEWTON_QUAD || (size <= NEWTON_STALL && size > 0.5 * last)
+        {
+            converged = true;
+            break;
+        }
+        last = size;
+    }
+    let ok = converged
+        && lambda.is_finite()
+        && (lambda - seed).norm() <= jump * seed.norm().max(f64::MIN_POSITIVE);
+    ok.then_some((lambda, v))
+}
+
+/// The Ritz values `theta` by descending `|theta|` up to the one that completes `keep`
+/// modes with `Im lambda >= 0` and `|lambda| > min_magnitude` (`lambda = s + 1/theta`),
+/// plus one more for its conjugate.
+fn wanted_prefix(
+    values: &[Complex64],
+    shift: f64,
+    keep: usize,
+    min_magnitude: f64,
+) -> Vec<Complex64> {
+    let mut t = values.to_vec();
+    t.sort_by(|a, b| {
+        b.norm()
+            .partial_cmp(&a.norm())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let mut kept = 0;
+    let mut len = t.len();
+    for (k, th) in t.iter().enumerate() {
+        let l = Complex64::new(shift, 0.0) + th.inv();
+        if l.im >= 0.0 && l.norm() > min_magnitude {
+            kept += 1;
+            if kept == keep {
+                len = (k + 2).min(t.len());
+                break;
+            }
+        }
+    }
+    t.truncate(len);
+    t
+}
+
+/// True if every value of `now` has a value of `before` within `tol` relative.
+fn settled(now: &[Complex64], before: &[Complex64], tol: f64) -> bool {
+    now.iter()
+        .all(|t| before.iter().any(|b| (t - b).norm() <= tol * t.norm()))
+}
+
+fn make_mode(lambda: Complex64, q: &[Complex64], free: &[usize], ndof: usize) -> DampedMode {
     let wn = lambda.norm();
     let wd = lambda.im;
     let zeta = if wn > 0.0 { -lambda.re / wn } else { 0.0 };
     let log_dec = 2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt();
-    let mut shape = vec![Complex64::new(0.0, 0.0); mat.ndof];
-    for (i, &g) in mat.free.iter().enumerate() {
+    let mut shape = vec![Complex64::new(0.0, 0.0); ndof];
+    for (i, &g) in free.iter().enumerate() {
         shape[g] = q[i];
     }
-    let nodes = mat.ndof / 4;
+    let nodes = ndof / 4;
     let mut big = Complex64::new(0.0, 0.0);
     for node in 0..nodes {
         for j in [X, Y] {

@@ -13,22 +13,28 @@
 //! - analyses, one module and one result type each: [`planar_modes`] (undamped,
 //!   mass-normalized planar modes, the modal truncation basis of spec 8.12) and
 //!   [`damped_modes`] (damped gyroscopic modes at a spin speed: whirl and natural
-//!   frequencies, damping ratios, log decrements, forward/backward whirl, as ROSS).
+//!   frequencies, damping ratios, log decrements, forward/backward whirl, as ROSS),
+//!   [`modal_reduction`] (spec 8.12.2: the [`ReducedRotor`] on the lowest planar modes,
+//!   with the modal interpolation matrix) and [`campbell`] (damped modes versus speed,
+//!   tracked by MAC, whirl labelled).
 //!
 //! It depends on `ambkit-lti` only (no other ambkit crate), and never does I/O,
 //! printing or plotting.
 #![deny(missing_docs)]
 
 mod banded;
+pub mod campbell;
 pub mod damped;
 pub mod element;
 mod error;
 pub mod lumped;
 pub mod material;
 pub mod modal;
+pub mod reduction;
 pub mod rotor;
 pub mod shaft;
 
+pub use campbell::{Campbell, CampbellOptions, campbell, mac};
 pub use damped::{
     DampedMode, DampedModeOptions, DampedModes, EigenMethod, Whirl, damped_modes, damped_modes_of,
     state_matrix,
@@ -39,5 +45,6 @@ pub use lumped::{Constraint, DiskElement, PointMass, Support};
 pub use material::Material;
 pub use modal::{PlanarModeOptions, PlanarModes, Plane, planar_modes};
 pub use num_complex::Complex64;
+pub use reduction::{ModalReductionOptions, ReducedRotor, modal_reduction, receptance};
 pub use rotor::{Rotor, RotorBuilder, RotorMatrices};
 pub use shaft::{RayleighDamping, ShaftElement, ShearCoefficient};

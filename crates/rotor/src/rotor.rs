@@ -2,6 +2,7 @@
 
 use faer::Mat;
 
+use crate::banded::Csr;
 use crate::element::{DOFS_PER_NODE, ElementId, ElementKind, NodeId, RotorElement};
 use crate::error::{Result, RotorError};
 use crate::lumped::{Constraint, DiskElement, PointMass, Support};
@@ -178,6 +179,32 @@ impl RotorMatrices {
     pub fn velocity_matrix(&self) -> Mat<f64> {
         &self.c + &self.g * faer::Scale(self.speed)
     }
+
+    /// The sparse form used by the banded solvers. Cost O(n^2).
+    pub(crate) fn to_sparse(&self) -> SparseMatrices {
+        SparseMatrices {
+            m: Csr::from_dense(&self.m),
+            k: Csr::from_dense(&self.k),
+            d: Csr::from_dense(&self.velocity_matrix()),
+            free: self.free.clone(),
+            ndof: self.ndof,
+        }
+    }
+}
+
+/// `M`, `K(Omega)` and `D = C(Omega) + Omega G` on the free DOFs in compressed rows.
+#[derive(Debug, Clone)]
+pub(crate) struct SparseMatrices {
+    /// Mass.
+    pub(crate) m: Csr,
+    /// Stiffness at the speed.
+    pub(crate) k: Csr,
+    /// Velocity matrix `C + Omega G` at the speed.
+    pub(crate) d: Csr,
+    /// Global DOF of each row.
+    pub(crate) free: Vec<usize>,
+    /// Number of global DOFs.
+    pub(crate) ndof: usize,
 }
 
 /// Which global matrix to assemble.
@@ -331,6 +358,49 @@ impl Rotor {
     /// free-free stiffness of spec 8.12.
     pub fn shaft_stiffness(&self) -> Mat<f64> {
         self.assemble(Which::K(0.0), false)
+    }
+
+    /// `M`, `K(speed)` and `C(speed) + speed G` on the free DOFs, assembled straight
+    /// into compressed rows (no dense `ndof x ndof` storage). Cost O(elements).
+    pub(crate) fn sparse_matrices(&self, speed: f64) -> SparseMatrices {
+        let free = self.free_dofs();
+        let mut index = vec![usize::MAX; self.ndof()];
+        for (i, &g) in free.iter().enumerate() {
+            index[g] = i;
+        }
+        let (mut tm, mut tk, mut td) = (Vec::new(), Vec::new(), Vec::new());
+        for e in self.elements() {
+            let map = e.dof_mapping();
+            let (m, k, c, g) = (
+                e.mass(),
+                e.stiffness(speed),
+                e.damping(speed),
+                e.gyroscopic(),
+            );
+            for (a, &ga) in map.iter().enumerate() {
+                let i = index[ga];
+                if i == usize::MAX {
+                    continue;
+                }
+                for (b, &gb) in map.iter().enumerate() {
+                    let j = index[gb];
+                    if j == usize::MAX {
+                        continue;
+                    }
+                    tm.push((i, j, m[(a, b)]));
+                    tk.push((i, j, k[(a, b)]));
+                    td.push((i, j, c[(a, b)] + speed * g[(a, b)]));
+                }
+            }
+        }
+        let n = free.len();
+        SparseMatrices {
+            m: Csr::from_triplets(n, tm),
+            k: Csr::from_triplets(n, tk),
+            d: Csr::from_triplets(n, td),
+            free,
+            ndof: self.ndof(),
+        }
     }
 
     /// M, K, C, G at `speed`, restricted to the free DOFs.

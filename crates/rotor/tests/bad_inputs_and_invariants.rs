@@ -141,7 +141,6 @@ fn mass_and_stiffness_symmetric_gyroscopic_skew() {
 }
 
 #[test]
-#[ignore = "KNOWN GAP: shift-invert and dense differ by up to 2e-8 relative on modes 5-8 of this cross-coupled rotor; the Ritz residual test (1e-11) does not bound the eigenvalue error of the non-normal state operator"]
 fn dense_and_shift_invert_agree_on_an_anisotropic_cross_coupled_rotor() {
     let rotor = test_rotor();
     for speed in [0.0, 800.0, 3000.0] {
