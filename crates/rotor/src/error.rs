@@ -96,6 +96,14 @@ pub enum RotorError {
         /// More information.
         detail: String,
     },
+    /// A closed-loop component (sensor, actuator, controller) or its wiring is invalid.
+    #[error("{element}: {problem}")]
+    Component {
+        /// The component, e.g. `controller "C1"` or `sensor "S1"`.
+        element: String,
+        /// What is wrong and what would be valid.
+        problem: String,
+    },
     /// An error from the linear-systems crate.
     #[error(transparent)]
     Lti(#[from] ambkit_lti::LtiError),

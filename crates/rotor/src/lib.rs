@@ -16,7 +16,11 @@
 //!   frequencies, damping ratios, log decrements, forward/backward whirl, as ROSS),
 //!   [`modal_reduction`] (spec 8.12.2: the [`ReducedRotor`] on the lowest planar modes,
 //!   with the modal interpolation matrix) and [`campbell`] (damped modes versus speed,
-//!   tracked by MAC, whirl labelled).
+//!   tracked by MAC, whirl labelled);
+//! - closed loops (spec 8.3-8.8, 8.13-8.15): [`components`] (sensors, amplifier/magnetics),
+//!   [`controller`] (PD/PID, lead/lag, notch, interlacing repair, digital with delay),
+//!   [`closed_loop`] ([`assemble`], the EIGS table, poles/zeros with the interlacing
+//!   check, sensitivity with the ISO 14839-3 zone) and the [`pinned_beam`] fixture.
 //!
 //! It depends on `ambkit-lti` only (no other ambkit crate), and never does I/O,
 //! printing or plotting.
@@ -24,17 +28,27 @@
 
 mod banded;
 pub mod campbell;
+pub mod closed_loop;
+pub mod components;
+pub mod controller;
 pub mod damped;
 pub mod element;
 mod error;
 pub mod lumped;
 pub mod material;
 pub mod modal;
+pub mod pinned_beam;
 pub mod reduction;
 pub mod rotor;
 pub mod shaft;
 
 pub use campbell::{Campbell, CampbellOptions, campbell, mac};
+pub use closed_loop::{
+    AxisSensitivity, ClosedLoop, InterlacingViolation, IsoZone, PoleZeroKind, PoleZeroRow,
+    PoleZeroTable, StructuralModel, assemble, iso_14839_zone, pole_zero_table,
+};
+pub use components::{Actuator, Dynamics, Sensor};
+pub use controller::{AxisController, ControlLaw, DigitalController};
 pub use damped::{
     DampedMode, DampedModeOptions, DampedModes, EigenMethod, Whirl, damped_modes, damped_modes_of,
     state_matrix,
