@@ -34,8 +34,22 @@ pub enum Command {
         #[command(subcommand)]
         command: ActuatorCommand,
     },
+    /// Specific load capacity of symmetric radial stators (spec 2.12.2, Table 2.3).
+    Capacity {
+        /// The analysis.
+        #[command(subcommand)]
+        command: CapacityCommand,
+    },
     /// Write an HTML report (of the bundled default system when no FILE is given).
     Report(ReportArgs),
+    /// Large-gap magnetic suspension (LGMSS): linear model, yaw sweep, control.
+    Lgmss {
+        /// The analysis.
+        #[command(subcommand)]
+        command: LgmssCommand,
+    },
+    /// Magnetic field (and gradients) of a model's coil array at given points.
+    Field(FieldArgs),
 }
 
 /// `ambkit actuator <verb>`.
@@ -46,6 +60,65 @@ pub enum ActuatorCommand {
     Analyze(ActuatorAnalyzeArgs),
     /// The nonlinear force over a grid of rotor positions.
     ForceMap(ForceMapArgs),
+    /// Polar load capacity (spec 2.12): the largest force in each direction with every
+    /// flux density below saturation, certified by a dual bound.
+    Capacity(ActuatorCapacityArgs),
+}
+
+/// `ambkit actuator capacity`.
+#[derive(Debug, Args)]
+pub struct ActuatorCapacityArgs {
+    /// Actuator model file (TOML) with an [actuator] table.
+    pub file: PathBuf,
+    /// Number of equally spaced load directions.
+    #[arg(long, default_value_t = 360)]
+    pub directions: usize,
+    /// current-law: currents from the file's selection law (bias held at the operating
+    /// point); limiting: every coil current free (spec 2.12.1).
+    #[arg(long, value_enum, default_value_t = CapacityModeArg::Limiting)]
+    pub mode: CapacityModeArg,
+    /// Saturation flux density B_sat.
+    #[arg(long, default_value = "1.2 T")]
+    pub saturation: String,
+    /// Write the polar capacity plot (SVG, like spec fig 2.13) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// Capacity modes of `actuator capacity`.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum CapacityModeArg {
+    /// The file's current selection law.
+    CurrentLaw,
+    /// Limiting performance: gap flux densities free except for conservation.
+    Limiting,
+}
+
+/// `ambkit capacity <verb>`.
+#[derive(Debug, Subcommand)]
+pub enum CapacityCommand {
+    /// Table of specific capacities f_c for leg counts, iron ratios and coil arrangements.
+    Table(CapacityTableArgs),
+}
+
+/// `ambkit capacity table`.
+#[derive(Debug, Args)]
+pub struct CapacityTableArgs {
+    /// Leg counts, comma separated.
+    #[arg(long, default_value = "3,4,5,6,7,8,9,10,12,16,20")]
+    pub legs: String,
+    /// Iron ratios f_i in (0, 1), comma separated.
+    #[arg(long, default_value = "0.5,0.75")]
+    pub iron_ratio: String,
+    /// Coil arrangements (independent, horseshoe), comma separated.
+    #[arg(long, default_value = "independent,horseshoe")]
+    pub coils: String,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
 }
 
 /// `ambkit actuator analyze`.
@@ -243,4 +316,80 @@ pub struct ReportArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// `ambkit lgmss <verb>`.
+#[derive(Debug, Subcommand)]
+pub enum LgmssCommand {
+    /// K matrices (eq. 54), equilibrium currents I_o, A (eq. 39), B (eq. 48) and the
+    /// open-loop eigenvalues at a yaw angle.
+    Model(LgmssModelArgs),
+    /// Equilibrium currents versus yaw angle 0..360 deg (eq. 60), limits, worst angle,
+    /// and the yaw torque of the array itself.
+    Yaw(LgmssYawArgs),
+    /// Open-loop unstable axes, controllability rank, LQR gain and closed-loop eigenvalues.
+    Control(LgmssControlArgs),
+}
+
+/// `ambkit lgmss model`.
+#[derive(Debug, Args)]
+pub struct LgmssModelArgs {
+    /// LGMSS model file (TOML) with an [lgmss] table.
+    pub file: PathBuf,
+    /// Yaw angle of the linearization: degrees, or with a unit ("0.5 rad").
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    pub yaw: String,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit lgmss yaw`.
+#[derive(Debug, Args)]
+pub struct LgmssYawArgs {
+    /// LGMSS model file (TOML) with an [lgmss] table.
+    pub file: PathBuf,
+    /// Write the currents versus yaw angle (SVG) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Skip the exact yaw torque by volume integration (much faster; the currents,
+    /// limits and worst angle are unchanged).
+    #[arg(long)]
+    pub no_torque: bool,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit lgmss control`.
+#[derive(Debug, Args)]
+pub struct LgmssControlArgs {
+    /// LGMSS model file (TOML) with an [lgmss] table.
+    pub file: PathBuf,
+    /// Yaw angle of the design: degrees, or with a unit ("0.5 rad").
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    pub yaw: String,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit field`.
+#[derive(Debug, Args)]
+pub struct FieldArgs {
+    /// LGMSS model file (TOML) whose coil array makes the field.
+    pub file: PathBuf,
+    /// CSV file of points: columns x, y, z in metres (an optional header row).
+    #[arg(long)]
+    pub points: PathBuf,
+    /// Coil currents, one per coil in A, comma separated (default: the equilibrium
+    /// currents I_o at yaw 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub currents: Option<String>,
+    /// Also compute the gradient [dB] and the second-order gradients B_(ij)k.
+    #[arg(long)]
+    pub gradients: bool,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
 }

@@ -29,6 +29,12 @@ pub enum CliError {
     #[error("actuator analysis failed: {0}")]
     #[diagnostic(code(ambkit::magnetics))]
     Magnetics(#[from] ambkit_magnetics::MagneticsError),
+    /// A levitation (LGMSS) analysis failed, or its input is unusable (a rank-deficient
+    /// K, currents beyond their limits, a bad point: exit code 2; a failed linear-algebra
+    /// or numerical step: exit code 1).
+    #[error("levitation analysis failed: {0}")]
+    #[diagnostic(code(ambkit::levitation))]
+    Levitation(#[from] ambkit_levitation::LevitationError),
     /// Rendering a result failed.
     #[error("rendering failed: {0}")]
     #[diagnostic(code(ambkit::render))]
@@ -56,6 +62,11 @@ impl CliError {
             CliError::Magnetics(e) => match e {
                 ambkit_magnetics::MagneticsError::Singular(_)
                 | ambkit_magnetics::MagneticsError::NoConvergence { .. } => 1,
+                _ => 2,
+            },
+            CliError::Levitation(e) => match e {
+                ambkit_levitation::LevitationError::Linear { .. }
+                | ambkit_levitation::LevitationError::Numerical { .. } => 1,
                 _ => 2,
             },
             CliError::BrokenPipe => 0,

@@ -4,7 +4,10 @@
 
 mod actuator;
 mod args;
+mod capacity;
 mod error;
+mod field;
+mod lgmss;
 mod lti;
 mod output;
 mod report;
@@ -13,7 +16,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use crate::args::{ActuatorCommand, Cli, Command, LtiCommand};
+use crate::args::LgmssCommand;
+use crate::args::{ActuatorCommand, CapacityCommand, Cli, Command, LtiCommand};
 use crate::error::CliError;
 
 fn main() -> ExitCode {
@@ -52,7 +56,17 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Actuator { command } => match command {
             ActuatorCommand::Analyze(a) => actuator::analyze::run(a),
             ActuatorCommand::ForceMap(a) => actuator::force_map::run(a),
+            ActuatorCommand::Capacity(a) => capacity::actuator::run(a),
+        },
+        Command::Capacity { command } => match command {
+            CapacityCommand::Table(a) => capacity::table::run(a),
         },
         Command::Report(a) => report::run(a),
+        Command::Lgmss { command } => match command {
+            LgmssCommand::Model(a) => lgmss::model::run(a),
+            LgmssCommand::Yaw(a) => lgmss::yaw::run(a),
+            LgmssCommand::Control(a) => lgmss::control::run(a),
+        },
+        Command::Field(a) => field::run(a),
     }
 }

@@ -45,12 +45,27 @@ const DEFAULT_ACTUATORS: [(&str, &str); 2] = [
     ),
 ];
 
+/// The bundled LGMSS of the default report (issue 6, item 8).
+const DEFAULT_LGMSS: (&str, &str) = (
+    "examples/lgmss/eight_coil.toml",
+    include_str!("../../../examples/lgmss/eight_coil.toml"),
+);
+
 /// The sample interval of the discretization section (spec 7.19 uses 100 us).
 const REPORT_SAMPLE_TIME: f64 = 1e-4;
 
 /// Runs the subcommand.
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
+    let lgmss = match &args.file {
+        None => vec![ambkit_model::parse_lgmss_model(
+            DEFAULT_LGMSS.1,
+            DEFAULT_LGMSS.0,
+        )?],
+        Some(path) if is_lgmss_file(path) => vec![super::lgmss::load(path)?],
+        Some(_) => Vec::new(),
+    };
     let actuators = match &args.file {
+        Some(_) if !lgmss.is_empty() => Vec::new(),
         None => DEFAULT_ACTUATORS
             .iter()
             .map(|(name, text)| ambkit_model::parse_actuator_model(text, name))
@@ -59,7 +74,7 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
         Some(_) => Vec::new(),
     };
     let models = match &args.file {
-        Some(_) if !actuators.is_empty() => Vec::new(),
+        Some(_) if !actuators.is_empty() || !lgmss.is_empty() => Vec::new(),
         Some(path) => vec![super::lti::load(path)?],
         None => DEFAULT_MODELS
             .iter()
@@ -79,12 +94,21 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     for a in &actuators {
         report.push_section(super::actuator::report_section(a)?);
     }
+    for m in &lgmss {
+        report.push_section(super::lgmss::report_section(m)?);
+    }
     let path = args.out.join("index.html");
     write_file(&path, report.render().as_bytes())?;
     if !args.quiet {
         print(&format!("report written to {}\n", path.display()))?;
     }
     Ok(())
+}
+
+/// True when the file at `path` defines an `[lgmss]` (read as an LGMSS model).
+fn is_lgmss_file(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .is_ok_and(|text| text.lines().any(|l| l.trim_start().starts_with("[lgmss")))
 }
 
 /// True when the file at `path` defines an `[actuator]` (read as an actuator model).

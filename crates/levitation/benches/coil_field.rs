@@ -1,4 +1,4 @@
-//! Peer workload 6 `coil_field` (see /work/shared/peer-bench/README.md):
+//! Peer workload 6 `coil_field` (see shared/peer-bench/README.md):
 //! one loop (100 A, diameter 0.1 m) at 1e5 and 1e6 points, the ring of 8
 //! rotated loops at 1e4 points, and the full expansion of the eight-coil LGMSS
 //! array at one point. Inputs regenerated bit-for-bit with SplitMix64.

@@ -51,6 +51,11 @@ pub struct EigenDecomposition {
 
 /// Eigenvalues and right eigenvectors, balanced first (spec 8.9 step 1).
 ///
+/// Exactly repeated eigenvalues (identical x and y planes of a rotor) can make the
+/// back-substituted eigenvectors inaccurate (residuals of 1e-2 seen with faer 0.24);
+/// callers that need vectors should check `A v - lambda v`, as the modal frequency
+/// response does before it trusts them.
+///
 /// For a defective or nearly defective matrix the eigenvectors are (nearly)
 /// parallel and the matrix of them is ill conditioned; they still satisfy
 /// `|A v - lambda v| <= tol |A| |v|` column by column.
@@ -216,7 +221,10 @@ impl EigenTable {
                     value: v.re + v.im,
                 });
             }
-            if v.im == 0.0 {
+            // A repeated real eigenvalue can come back as a "pair" whose imaginary
+            // parts are rounding noise (|im| ~ eps |lambda|): list it as real.
+            let noise = 1e3 * f64::EPSILON * v.norm();
+            if v.im.abs() <= noise {
                 let sigma = v.re;
                 let time_constant = (sigma != 0.0).then(|| -1.0 / sigma);
                 real.push(RealMode {

@@ -19,7 +19,14 @@ fn singular_threshold(n: usize) -> f64 {
 /// `what` names the matrix in the error ("I - 0.5 tau A").
 /// Cost: `2/3 n^3 + 2 n^2 m` flops.
 pub fn solve(a: &Mat<f64>, b: &Mat<f64>, what: &str) -> Result<Mat<f64>> {
-    let lu = PartialPivLu::new(a.as_ref());
+    // Row equilibration first: a badly scaled but regular matrix (states of very
+    // different speed) must not look singular to the pivot-ratio test.
+    let scale = row_scales(a.nrows(), |i| {
+        (0..a.ncols()).map(|j| a[(i, j)].abs()).fold(0.0, f64::max)
+    });
+    let a_eq = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * scale[i]);
+    let b_eq = Mat::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)] * scale[i]);
+    let lu = PartialPivLu::new(a_eq.as_ref());
     let rcond = pivot_ratio((0..a.nrows()).map(|i| lu.U()[(i, i)].abs()));
     if a.nrows() > 0 && rcond <= singular_threshold(a.nrows()) {
         return Err(LtiError::Singular {
@@ -27,12 +34,31 @@ pub fn solve(a: &Mat<f64>, b: &Mat<f64>, what: &str) -> Result<Mat<f64>> {
             rcond,
         });
     }
-    Ok(lu.solve(b))
+    Ok(lu.solve(&b_eq))
+}
+
+/// `1 / max_j |a_ij|` per row (1 for a zero row, which the pivot test then catches).
+fn row_scales(rows: usize, row_max: impl Fn(usize) -> f64) -> Vec<f64> {
+    (0..rows)
+        .map(|i| {
+            let m = row_max(i);
+            if m > 0.0 && m.is_finite() {
+                1.0 / m
+            } else {
+                1.0
+            }
+        })
+        .collect()
 }
 
 /// Solves `a x = b` for complex matrices by LU with partial pivoting.
 pub fn solve_complex(a: &Mat<Complex64>, b: &Mat<Complex64>, what: &str) -> Result<Mat<Complex64>> {
-    let lu = PartialPivLu::new(a.as_ref());
+    let scale = row_scales(a.nrows(), |i| {
+        (0..a.ncols()).map(|j| a[(i, j)].norm()).fold(0.0, f64::max)
+    });
+    let a_eq = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * scale[i]);
+    let b_eq = Mat::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)] * scale[i]);
+    let lu = PartialPivLu::new(a_eq.as_ref());
     let rcond = pivot_ratio((0..a.nrows()).map(|i| lu.U()[(i, i)].norm()));
     if a.nrows() > 0 && rcond <= singular_threshold(a.nrows()) {
         return Err(LtiError::Singular {
@@ -40,7 +66,7 @@ pub fn solve_complex(a: &Mat<Complex64>, b: &Mat<Complex64>, what: &str) -> Resu
             rcond,
         });
     }
-    Ok(lu.solve(b))
+    Ok(lu.solve(&b_eq))
 }
 
 fn pivot_ratio(pivots: impl Iterator<Item = f64>) -> f64 {

@@ -11,6 +11,7 @@
 #![deny(missing_docs)]
 
 pub mod builders;
+pub mod capacity;
 pub mod current_selection;
 pub mod equations;
 mod error;

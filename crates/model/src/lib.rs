@@ -15,9 +15,12 @@
 //!   general magnetic network or a builder form, with selection and operating point)
 //!   into an [`ActuatorModel`]; [`parse_pose`], [`parse_controls`], [`parse_range`]
 //!   read the same notations from the command line;
+//! - [`load_lgmss_model`] / [`parse_lgmss_model`] read `[lgmss]` large-gap suspension
+//!   files (coil rings or an explicit coil list, the core, LQR weights) into an
+//!   [`LgmssModel`] holding an `ambkit_levitation::Suspension`;
 //! - [`ModelError`] and its [`Issue`]s.
 //!
-//! It depends on the physics crates (`ambkit-lti`, `ambkit-magnetics`) and never on `ambkit-report`
+//! It depends on the physics crates (`ambkit-lti`, `ambkit-magnetics`, `ambkit-levitation`) and never on `ambkit-report`
 //! or the CLI; it reads files but never prints.
 //!
 //! ```
@@ -39,6 +42,7 @@
 mod actuator_model;
 mod document;
 mod error;
+mod lgmss_model;
 mod lti_model;
 pub mod matrix_file;
 mod suggest;
@@ -50,6 +54,11 @@ pub use actuator_model::{
     parse_controls, parse_pose, parse_range,
 };
 pub use error::{Issue, IssueKind, ModelError};
+pub use lgmss_model::{
+    DEFAULT_GRAVITY, LGMSS_COIL_DESIGN_KEYS, LGMSS_COIL_KEYS, LGMSS_CORE_KEYS, LGMSS_KEYS,
+    LGMSS_LQR_KEYS, LGMSS_RING_KEYS, LGMSS_TOP_LEVEL_KEYS, LgmssModel, load_lgmss_model,
+    parse_lgmss_model,
+};
 pub use lti_model::{
     LtiModel, LtiSystem, MODEL_KEYS, ModelInfo, STATE_SPACE_KEYS, TOP_LEVEL_KEYS,
     TRANSFER_FUNCTION_KEYS, load_lti_model, parse_lti_model,

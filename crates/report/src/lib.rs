@@ -19,6 +19,8 @@
 //! * [`lti`]: renderings of `ambkit-lti` results (the EIGS eigenvalue table).
 //! * [`magnetics`]: renderings of `ambkit-magnetics` results (K_i, K_x, L and
 //!   gap tables, slew-rate limits, force-map figures).
+//! * [`levitation`]: renderings of `ambkit-levitation` results (K matrices, `I_o`,
+//!   A, B, open-loop and closed-loop tables, LQR gain, currents versus yaw).
 //! * [`write_atomic`]: write a file via a temporary file and a rename.
 //! * [`ReportError`]: everything above can fail with it.
 //!
@@ -55,9 +57,11 @@
 
 mod atomic;
 pub mod csv;
+pub mod design;
 mod error;
 pub mod html;
 pub mod json;
+pub mod levitation;
 pub mod lti;
 pub mod magnetics;
 pub mod number;

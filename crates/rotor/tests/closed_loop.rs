@@ -140,7 +140,7 @@ fn spec_8_15_1_printed_repair_has_half_damping() {
 /// Spec 8.8/8.11.1: the frequency response of the assembled closed loop by the modal
 /// method equals a direct solve to 1e-9 relative, for every channel.
 #[test]
-#[ignore = "ambkit-lti modal freqresp fails on this closed loop (repeated eigenvalues / Singular at 25090 rad/s); see report"]
+#[ignore = "QR eigenvectors are inaccurate for the exactly repeated eigenvalues of identical planes: forced Modal now returns an error (Auto falls back; see the auto test below)"]
 fn spec_8_8_modal_frequency_response_equals_direct() {
     let beam = PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5);
     let mut law = printed_interlacing_repair_0_5().unwrap();
@@ -167,6 +167,53 @@ fn spec_8_8_modal_frequency_response_equals_direct() {
     let scale = d.values.iter().map(|v| v.norm()).fold(0.0, f64::max);
     for (a, b) in m.values.iter().zip(&d.values) {
         assert!((a - b).norm() <= 1e-9 * scale.max(b.norm()), "{a} vs {b}");
+    }
+}
+
+/// The automatically chosen frequency-response method on the closed loop with
+/// identical x and y planes (exactly repeated eigenvalues, whose QR eigenvectors are
+/// inaccurate): Auto must detect that and still match a direct solve to 1e-9.
+#[test]
+fn spec_8_8_auto_frequency_response_equals_direct_with_repeated_eigenvalues() {
+    let beam = PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5);
+    let mut law = printed_interlacing_repair_0_5().unwrap();
+    law.push(printed_pid_sum().unwrap());
+    let cl = assemble(
+        &beam.model().unwrap(),
+        &[beam.sensor()],
+        &[beam.actuator()],
+        &beam.controllers(&law),
+    )
+    .unwrap();
+    let omega: Vec<f64> = (0..200)
+        .map(|k| 10f64.powf(0.5 + 4.0 * k as f64 / 199.0))
+        .collect();
+    let run =
+        |method| frequency_response(&cl.system, &omega, &FrequencyOptions { method }).unwrap();
+    let (auto, direct) = (run(FrequencyMethod::Auto), run(FrequencyMethod::Direct));
+    let scale = direct.values.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    for (a, b) in auto.values.iter().zip(&direct.values) {
+        assert!(
+            (a - b).norm() <= 1e-9 * scale.max(b.norm()),
+            "{a} vs {b} ({:?})",
+            auto.method
+        );
+    }
+    // Forcing the modal method is an error here, never a wrong answer.
+    let forced = frequency_response(
+        &cl.system,
+        &omega,
+        &FrequencyOptions {
+            method: FrequencyMethod::Modal,
+        },
+    );
+    if let Ok(r) = forced {
+        for (a, b) in r.values.iter().zip(&direct.values) {
+            assert!(
+                (a - b).norm() <= 1e-9 * scale.max(b.norm()),
+                "forced modal {a} vs {b}"
+            );
+        }
     }
 }
 

@@ -1,4 +1,4 @@
-//! The peer-benchmark inputs (`/work/shared/peer-bench/README.md`), regenerated
+//! The peer-benchmark inputs (`shared/peer-bench/README.md`), regenerated
 //! bit-for-bit: SplitMix64, `u01 = (next >> 11) * 2^-53`, `sym = 2 u01 - 1`, the
 //! k-th draw filling element k in row-major order.
 //!

@@ -89,6 +89,7 @@ impl ModalForm {
                 rcond: if hi > 0.0 { lo / hi } else { 0.0 },
             });
         }
+        check_eigenvectors(sys.a(), &scale, &eig.re, &eig.im, &x)?;
         let condition = one_norm(&x) * inverse_one_norm_estimate(&lu, n);
         // Bb = D^-1 B, Cb = C D for the balanced basis.
         let bb = Mat::from_fn(n, m, |i, k| sys.b()[(i, k)] / scale[i]);
@@ -229,4 +230,64 @@ fn inverse_one_norm_estimate(lu: &PartialPivLu<f64>, n: usize) -> f64 {
         x = Mat::from_fn(n, 1, |i, _| if i == jmax { 1.0 } else { 0.0 });
     }
     estimate
+}
+
+/// Verifies `A_b X = X Lambda` (balanced `A_b = D^-1 A D`, real layout) with one
+/// deterministic probe vector: O(n^2). Exactly repeated eigenvalues can make the
+/// back-substituted eigenvectors of the QR algorithm inaccurate without any other
+/// sign; the modal sum would then be silently wrong, so this is an error and
+/// [`super::FrequencyMethod::Auto`] falls back to the Hessenberg method.
+fn check_eigenvectors(
+    a: &Mat<f64>,
+    scale: &[f64],
+    re: &[f64],
+    im: &[f64],
+    x: &Mat<f64>,
+) -> Result<()> {
+    let n = x.nrows();
+    // A fixed, irregular probe (no structure that could hide a bad column).
+    let z: Vec<f64> = (0..n)
+        .map(|k| 1.0 + ((k as f64 + 1.0) * 0.618_033_988_749_895).fract())
+        .collect();
+    // X Lambda z, column pairs as 2 x 2 blocks [[s, w], [-w, s]]: for v = xr + i xi,
+    // A xr = s xr - w xi and A xi = w xr + s xi.
+    let mut lz = vec![0.0; n];
+    let mut j = 0;
+    while j < n {
+        if im[j] != 0.0 && j + 1 < n {
+            lz[j] = re[j] * z[j] + im[j] * z[j + 1];
+            lz[j + 1] = -im[j] * z[j] + re[j] * z[j + 1];
+            j += 2;
+        } else {
+            lz[j] = re[j] * z[j];
+            j += 1;
+        }
+    }
+    let (mut residual, mut size) = (0.0_f64, 0.0_f64);
+    let xz: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|k| x[(i, k)] * z[k]).sum())
+        .collect();
+    let a_norm = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|k| (a[(i, k)] * scale[k] / scale[i]).abs())
+                .sum::<f64>()
+        })
+        .fold(0.0_f64, f64::max);
+    for i in 0..n {
+        let axz: f64 = (0..n)
+            .map(|k| a[(i, k)] * scale[k] / scale[i] * xz[k])
+            .sum();
+        let xlz: f64 = (0..n).map(|k| x[(i, k)] * lz[k]).sum();
+        residual = residual.max((axz - xlz).abs());
+        size = size.max(xz[i].abs());
+    }
+    let tolerance = 1e-10 * a_norm.max(f64::MIN_POSITIVE) * size.max(1.0) * (n as f64).sqrt();
+    if residual.is_nan() || residual > tolerance {
+        return Err(LtiError::Invalid(format!(
+            "the eigenvectors do not satisfy A X = X Lambda (residual {residual:.3e}, \
+             tolerance {tolerance:.3e}; repeated eigenvalues): use the Hessenberg method"
+        )));
+    }
+    Ok(())
 }

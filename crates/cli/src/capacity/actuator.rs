@@ -1,0 +1,181 @@
+//! `ambkit actuator capacity FILE`: the polar load capacity of an actuator model with its
+//! current selection law or at limiting performance (spec 2.12, 2.12.1), with the dual
+//! bound that certifies it.
+
+use ambkit_magnetics::CurrentSelection;
+use ambkit_magnetics::capacity::{CapacityMode, CapacityOptions, CapacityProblem, Certificate};
+use serde::Serialize;
+
+use crate::args::{ActuatorCapacityArgs, CapacityModeArg};
+use crate::error::CliError;
+use crate::output::{print, print_json, write_file};
+
+/// One direction of the JSON contract.
+#[derive(Serialize)]
+#[expect(non_snake_case, reason = "JSON keys carry their SI units")]
+struct DirectionOut {
+    direction_deg: f64,
+    capacity_N: f64,
+    bound_N: f64,
+    gap_N: f64,
+    certificate: &'static str,
+    flux_density_T: Vec<f64>,
+}
+
+/// The JSON contract of `actuator capacity --json`.
+#[derive(Serialize)]
+#[expect(non_snake_case, reason = "JSON keys carry their SI units")]
+struct CapacityOut {
+    model: String,
+    mode: &'static str,
+    saturation_T: f64,
+    min_capacity_N: f64,
+    worst_direction_deg: f64,
+    alpha: Option<f64>,
+    unit_force_N: Option<f64>,
+    max_gap_N: f64,
+    method: String,
+    branches: Vec<String>,
+    polar: Vec<DirectionOut>,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
+    let model = crate::actuator::load(&args.file)?;
+    if args.directions == 0 || args.directions > 3600 {
+        return Err(CliError::argument(
+            format!("--directions {} is out of range", args.directions),
+            "give 1 to 3600 directions",
+        ));
+    }
+    let saturation = ambkit_model::units::parse_quantity(
+        &args.saturation,
+        ambkit_model::units::Dimension::MAGNETIC_FLUX_DENSITY,
+    )
+    .map_err(|e| {
+        CliError::argument(
+            format!("--saturation {:?}: {e}", args.saturation),
+            "write a flux density, e.g. --saturation \"1.2 T\"",
+        )
+    })?;
+    let mode = match args.mode {
+        CapacityModeArg::CurrentLaw => CapacityMode::CurrentLaw,
+        CapacityModeArg::Limiting => CapacityMode::Limiting,
+    };
+    let mut options = CapacityOptions::new(mode, saturation);
+    let selection = CurrentSelection::new(model.selection.clone(), model.controls.clone())?;
+    if mode == CapacityMode::CurrentLaw
+        && let Some(b) = model.bias
+    {
+        // The bias stays at its operating value; the other controls are free.
+        options.fixed_controls.push((
+            b,
+            model.operating_point.control.get(b).copied().unwrap_or(0.0),
+        ));
+    }
+    let problem = CapacityProblem::new(&model.network, Some(&selection), &options)?;
+    let polar = problem.polar(args.directions)?;
+    let name = model.display_name();
+    let enumerated = polar
+        .directions
+        .iter()
+        .filter(|d| d.certificate == Certificate::Enumeration)
+        .count();
+    let method = if enumerated == 0 {
+        format!(
+            "global optimum by KKT enumeration of {} box faces; Lagrangian dual bound tight in every direction",
+            polar.faces
+        )
+    } else {
+        format!(
+            "global optimum by exhaustive KKT enumeration of {} box faces; the dual bound is not tight in {enumerated} of {} directions (largest gap {:.4} N)",
+            polar.faces,
+            polar.directions.len(),
+            polar.max_gap
+        )
+    };
+    let mode_name = match mode {
+        CapacityMode::CurrentLaw => "current-law",
+        CapacityMode::Limiting => "limiting",
+    };
+    if let Some(path) = &args.plot {
+        let th: Vec<f64> = polar.directions.iter().map(|d| d.direction).collect();
+        let r: Vec<f64> = polar.directions.iter().map(|d| d.capacity).collect();
+        let svg = ambkit_report::design::polar_svg(
+            &format!("Load capacity ({mode_name}): {name}"),
+            "N",
+            &[(
+                format!("{mode_name} capacity, B_sat = {saturation} T"),
+                th,
+                r,
+            )],
+        )?;
+        write_file(path, svg.as_bytes())?;
+    }
+    if args.common.json {
+        return print_json(&CapacityOut {
+            model: name,
+            mode: mode_name,
+            saturation_T: saturation,
+            min_capacity_N: polar.min_capacity,
+            worst_direction_deg: polar.worst_direction.to_degrees(),
+            alpha: polar.alpha,
+            unit_force_N: polar.unit_force,
+            max_gap_N: polar.max_gap,
+            method,
+            branches: polar.branch_names.clone(),
+            polar: polar
+                .directions
+                .iter()
+                .map(|d| DirectionOut {
+                    direction_deg: d.direction.to_degrees(),
+                    capacity_N: d.capacity,
+                    bound_N: d.bound,
+                    gap_N: d.gap,
+                    certificate: match d.certificate {
+                        Certificate::DualTight => "dual-tight",
+                        Certificate::Enumeration => "enumeration",
+                    },
+                    flux_density_T: d.flux_density.clone(),
+                })
+                .collect(),
+        });
+    }
+    if args.common.quiet {
+        return Ok(());
+    }
+    let f = ambkit_report::NumberFormat::significant(5);
+    let mut text = format!(
+        "{name}: {mode_name} load capacity, B_sat = {saturation} T, {} directions\n\
+         minimum {} N at {} deg{}\nmethod: {method}\n\n",
+        polar.directions.len(),
+        f.format(polar.min_capacity),
+        f.format(polar.worst_direction.to_degrees()),
+        polar
+            .alpha
+            .map(|a| format!(" (alpha = {} A_g B_sat^2/mu0)", f.format(a)))
+            .unwrap_or_default(),
+    );
+    let mut table = ambkit_report::Table::new([
+        ambkit_report::Column::new("direction").unit("deg"),
+        ambkit_report::Column::new("capacity").unit("N"),
+        ambkit_report::Column::new("dual bound").unit("N"),
+        ambkit_report::Column::new("gap").unit("N"),
+    ])
+    .title("Polar capacity (flux patterns: --json)")
+    .number_format(ambkit_report::NumberFormat::significant(6));
+    let step = (polar.directions.len() / 24).max(1);
+    for d in polar.directions.iter().step_by(step) {
+        table.push_row([
+            ambkit_report::Cell::from(d.direction.to_degrees()),
+            ambkit_report::Cell::from(d.capacity),
+            ambkit_report::Cell::from(d.bound),
+            ambkit_report::Cell::from(d.gap),
+        ])?;
+    }
+    text.push_str(&table.to_text());
+    if let Some(path) = &args.plot {
+        text.push_str(&format!("\npolar plot written to {}\n", path.display()));
+    }
+    print(&text)
+}
