@@ -25,7 +25,7 @@ use toml::de::DeValue;
 
 use crate::document::{Context, Node, Table, parse_document, type_name};
 use crate::error::{Issue, IssueKind, ModelError};
-use crate::lti_model::{ModelInfo, read_info};
+use crate::lti_model::{ModelInfo, read_info, read_model_file};
 use crate::units::{Dimension, parse_quantity};
 
 /// Keys valid at the top level of an actuator model file.
@@ -384,18 +384,10 @@ fn assignments(text: &str) -> Result<Vec<(String, String)>, String> {
 /// Reads and validates the actuator model file at `path`. All problems found are
 /// returned together in one [`ModelError`].
 pub fn load_actuator_model(path: &Path) -> Result<ActuatorModel, ModelError> {
-    let name = path.display().to_string();
-    let source = std::fs::read_to_string(path).map_err(|e| {
-        ModelError::new(
-            &name,
-            None,
-            vec![
-                Issue::new(IssueKind::Io, format!("cannot read model file {name}: {e}")).help(
-                    "give the path of a TOML actuator model, e.g. examples/actuators/two_horseshoes.toml",
-                ),
-            ],
-        )
-    })?;
+    let (name, source) = read_model_file(
+        path,
+        "give the path of a TOML actuator model, e.g. examples/actuators/two_horseshoes.toml",
+    )?;
     parse_actuator_model(&source, &name)
 }
 

@@ -14,7 +14,7 @@ use toml::de::DeValue;
 
 use crate::document::{Context, Node, Table, parse_document, type_name};
 use crate::error::{Issue, IssueKind, ModelError};
-use crate::lti_model::{ModelInfo, read_info};
+use crate::lti_model::{ModelInfo, read_info, read_model_file};
 use crate::units::Dimension;
 
 /// Keys valid at the top level of an LGMSS model file.
@@ -92,18 +92,10 @@ impl LgmssModel {
 
 /// Reads and validates the LGMSS model file at `path`.
 pub fn load_lgmss_model(path: &Path) -> Result<LgmssModel, ModelError> {
-    let name = path.display().to_string();
-    let source = std::fs::read_to_string(path).map_err(|e| {
-        ModelError::new(
-            &name,
-            None,
-            vec![
-                Issue::new(IssueKind::Io, format!("cannot read model file {name}: {e}")).help(
-                    "give the path of a TOML LGMSS model, e.g. examples/lgmss/eight_coil.toml",
-                ),
-            ],
-        )
-    })?;
+    let (name, source) = read_model_file(
+        path,
+        "give the path of a TOML LGMSS model, e.g. examples/lgmss/eight_coil.toml",
+    )?;
     parse_lgmss_model(&source, &name)
 }
 

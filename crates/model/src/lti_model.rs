@@ -100,23 +100,31 @@ impl LtiModel {
 /// Matrix files named in the model are resolved relative to the directory of `path`.
 /// All problems found are returned together in one [`ModelError`].
 pub fn load_lti_model(path: &Path) -> Result<LtiModel, ModelError> {
+    let (name, source) = read_model_file(
+        path,
+        "give the path of a TOML model file, e.g. examples/lti/second_order.toml",
+    )?;
+    let base_dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    parse_lti_model(&source, &name, base_dir)
+}
+
+/// Reads a model file's text, returning `(name for messages, text)`; an unreadable
+/// file is a [`ModelError`] whose help names an example of the kind expected.
+pub(crate) fn read_model_file(path: &Path, hint: &str) -> Result<(String, String), ModelError> {
     let name = path.display().to_string();
     let source = std::fs::read_to_string(path).map_err(|e| {
         ModelError::new(
             &name,
             None,
             vec![
-                Issue::new(IssueKind::Io, format!("cannot read model file {name}: {e}")).help(
-                    "give the path of a TOML model file, e.g. examples/lti/second_order.toml",
-                ),
+                Issue::new(IssueKind::Io, format!("cannot read model file {name}: {e}")).help(hint),
             ],
         )
     })?;
-    let base_dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    parse_lti_model(&source, &name, base_dir)
+    Ok((name, source))
 }
 
 /// Parses and validates LTI model text. `name` labels errors (usually the file path);
