@@ -23,7 +23,7 @@ use ambkit_magnetics::{CurrentSelection, book_matrices};
 use faer::Mat;
 use toml::de::DeValue;
 
-use crate::document::{Context, Node, Table, parse_document, type_name};
+use crate::document::{Context, Node, Table, parse_document, required, table_items, type_name};
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::lti_model::{ModelInfo, read_info, read_model_file};
 use crate::units::{Dimension, parse_quantity};
@@ -467,28 +467,6 @@ fn read_amplifier(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<Option<f6
     }
 }
 
-/// A required key: its node, or a `MissingKey` issue at the table header.
-fn required<'a, 'i>(
-    cx: &mut Context<'_>,
-    table: &Table<'a, 'i>,
-    key: &str,
-    example: &str,
-) -> Option<&'a Node<'i>> {
-    let node = table.get(key);
-    if node.is_none() {
-        cx.push(
-            Issue::new(
-                IssueKind::MissingKey,
-                format!("missing key `{key}` in [{}]", table.path()),
-            )
-            .at(table.span(), format!("[{}] needs `{key}`", table.path()))
-            .key(table.key_path(key))
-            .help(format!("add e.g. {key} = {example}")),
-        );
-    }
-    node
-}
-
 /// A required quantity that must be finite and > 0.
 fn required_positive(
     cx: &mut Context<'_>,
@@ -630,40 +608,6 @@ fn magnetics_issue(path: &str, span: Range<usize>, e: &MagneticsError) -> Issue 
     Issue::new(IssueKind::System, format!("[{path}]: {e}"))
         .at(span, "rejected here")
         .key(path.to_string())
-}
-
-/// The items of an array of tables `[[actuator.<key>]]`.
-fn table_items<'a, 'i>(
-    cx: &mut Context<'_>,
-    table: &Table<'a, 'i>,
-    key: &str,
-) -> Vec<(String, &'a Node<'i>)> {
-    let Some(node) = table.get(key) else {
-        return Vec::new();
-    };
-    let path = table.key_path(key);
-    match node.get_ref() {
-        DeValue::Array(items) => items
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (format!("{key}[{i}]"), n))
-            .collect(),
-        other => {
-            cx.push(
-                Issue::new(
-                    IssueKind::WrongType,
-                    format!(
-                        "`{path}` must be an array of tables, found {}",
-                        type_name(other)
-                    ),
-                )
-                .at(node.span(), "expected [[...]] tables")
-                .key(path.clone())
-                .help(format!("write each element as a [[{path}]] table")),
-            );
-            Vec::new()
-        }
-    }
 }
 
 /// An element name (`name = "..."`), unique within the network.

@@ -389,3 +389,59 @@ impl<'a, 'i> Table<'a, 'i> {
         }
     }
 }
+
+/// A required key: its node, or a `MissingKey` issue at the table header.
+pub(crate) fn required<'a, 'i>(
+    cx: &mut Context<'_>,
+    table: &Table<'a, 'i>,
+    key: &str,
+    example: &str,
+) -> Option<&'a Node<'i>> {
+    let node = table.get(key);
+    if node.is_none() {
+        cx.push(
+            Issue::new(
+                IssueKind::MissingKey,
+                format!("missing key `{key}` in [{}]", table.path()),
+            )
+            .at(table.span(), format!("[{}] needs `{key}`", table.path()))
+            .key(table.key_path(key))
+            .help(format!("add e.g. {key} = {example}")),
+        );
+    }
+    node
+}
+
+/// The items of an array of tables `[[actuator.<key>]]`.
+pub(crate) fn table_items<'a, 'i>(
+    cx: &mut Context<'_>,
+    table: &Table<'a, 'i>,
+    key: &str,
+) -> Vec<(String, &'a Node<'i>)> {
+    let Some(node) = table.get(key) else {
+        return Vec::new();
+    };
+    let path = table.key_path(key);
+    match node.get_ref() {
+        DeValue::Array(items) => items
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (format!("{key}[{i}]"), n))
+            .collect(),
+        other => {
+            cx.push(
+                Issue::new(
+                    IssueKind::WrongType,
+                    format!(
+                        "`{path}` must be an array of tables, found {}",
+                        type_name(other)
+                    ),
+                )
+                .at(node.span(), "expected [[...]] tables")
+                .key(path.clone())
+                .help(format!("write each element as a [[{path}]] table")),
+            );
+            Vec::new()
+        }
+    }
+}

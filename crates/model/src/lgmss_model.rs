@@ -10,9 +10,8 @@ use ambkit_levitation::{
     Coil, CoilArray, CurrentWeighting, LevitationError, LinearModel, LqrWeights, MagnetCore, Pose,
     Suspension, Winding,
 };
-use toml::de::DeValue;
 
-use crate::document::{Context, Node, Table, parse_document, type_name};
+use crate::document::{Context, Node, Table, parse_document, table_items};
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::lti_model::{ModelInfo, read_info, read_model_file};
 use crate::units::Dimension;
@@ -172,7 +171,7 @@ fn read_lgmss(cx: &mut Context<'_>, t: &Table<'_, '_>) -> Option<(Suspension, Lq
     };
     let mut coils = Vec::new();
     let mut origins = Vec::new();
-    let rings = items(cx, t, "ring");
+    let rings = table_items(cx, t, "ring");
     if !rings.is_empty() {
         ok &= read_rings(cx, t, &rings, &mut coils, &mut origins);
     } else {
@@ -191,7 +190,7 @@ fn read_lgmss(cx: &mut Context<'_>, t: &Table<'_, '_>) -> Option<(Suspension, Lq
             }
         }
     }
-    for (key, node) in items(cx, t, "coils") {
+    for (key, node) in table_items(cx, t, "coils") {
         match Table::open(cx, t, &key, node, LGMSS_COIL_KEYS) {
             Some(item) => match read_explicit_coil(cx, &item, coils.len()) {
                 Some(c) => {
@@ -585,40 +584,6 @@ fn read_lqr(cx: &mut Context<'_>, t: &Table<'_, '_>, coils: &[Coil]) -> Option<L
             .collect(),
     };
     Some(LqrWeights { q, r })
-}
-
-/// The items of an array of tables `[[lgmss.<key>]]`.
-fn items<'a, 'i>(
-    cx: &mut Context<'_>,
-    table: &Table<'a, 'i>,
-    key: &str,
-) -> Vec<(String, &'a Node<'i>)> {
-    let Some(node) = table.get(key) else {
-        return Vec::new();
-    };
-    let path = table.key_path(key);
-    match node.get_ref() {
-        DeValue::Array(items) => items
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (format!("{key}[{i}]"), n))
-            .collect(),
-        other => {
-            cx.push(
-                Issue::new(
-                    IssueKind::WrongType,
-                    format!(
-                        "`{path}` must be an array of tables, found {}",
-                        type_name(other)
-                    ),
-                )
-                .at(node.span(), "expected [[...]] tables")
-                .key(path.clone())
-                .help(format!("write each element as a [[{path}]] table")),
-            );
-            Vec::new()
-        }
-    }
 }
 
 /// A 3-vector of quantities.

@@ -8,7 +8,7 @@ use std::path::Path;
 use ambkit_lti::{LtiError, SignalNames, StateSpace, Timebase, TransferFunction};
 use faer::Mat;
 
-use crate::document::{Context, Node, Table, parse_document, type_name};
+use crate::document::{Context, Node, Table, parse_document, required, type_name};
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::matrix_file::read_matrix_file;
 use crate::units::Dimension;
@@ -218,28 +218,6 @@ pub(crate) fn read_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<Mod
         description: text("description"),
     };
     ok.then_some(info)
-}
-
-/// A required key: its node, or a `MissingKey` issue at the table header.
-fn required<'a, 'i>(
-    cx: &mut Context<'_>,
-    table: &Table<'a, 'i>,
-    key: &str,
-    example: &str,
-) -> Option<&'a Node<'i>> {
-    let node = table.get(key);
-    if node.is_none() {
-        cx.push(
-            Issue::new(
-                IssueKind::MissingKey,
-                format!("missing key `{key}` in [{}]", table.path()),
-            )
-            .at(table.span(), format!("[{}] needs `{key}`", table.path()))
-            .key(table.key_path(key))
-            .help(format!("add e.g. {key} = {example}")),
-        );
-    }
-    node
 }
 
 /// `sample_time`: absent means continuous time; otherwise a positive time.
