@@ -6,47 +6,18 @@
     reason = "test helpers outside #[test] functions fail loudly by design"
 )]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
-const MU0: f64 = 4.0e-7 * std::f64::consts::PI;
+mod common;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use common::*;
 
+/// An example file under examples/actuators/.
 fn example(name: &str) -> String {
-    root()
-        .join("examples/actuators")
-        .join(name)
-        .display()
-        .to_string()
+    example_file(&format!("actuators/{name}"))
 }
 
-fn ambkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ambkit"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the ambkit binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = ambkit(args);
-    assert!(
-        out.status.success(),
-        "ambkit {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON and nothing else")
-}
-
-fn close(a: f64, b: f64, rel: f64) -> bool {
-    (a - b).abs() <= rel * b.abs().max(1e-300)
-}
+const MU0: f64 = 4.0e-7 * std::f64::consts::PI;
 
 fn num(v: &Value) -> f64 {
     v.as_f64().expect("a number")

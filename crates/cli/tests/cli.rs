@@ -5,47 +5,15 @@
     reason = "test helpers outside #[test] functions fail loudly by design"
 )]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
-/// The repository root (examples live there).
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
+use common::*;
+
+/// An example file under examples/lti/.
 fn example(name: &str) -> String {
-    root().join("examples/lti").join(name).display().to_string()
-}
-
-/// Runs `ambkit` with arguments in `dir` and returns its output.
-fn ambkit_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ambkit"))
-        .args(args)
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the ambkit binary runs")
-}
-
-fn ambkit(args: &[&str]) -> Output {
-    ambkit_in(&root(), args)
-}
-
-/// Runs a command that must succeed with JSON on stdout and returns the JSON.
-fn json(args: &[&str]) -> Value {
-    let out = ambkit(args);
-    assert!(
-        out.status.success(),
-        "ambkit {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON and nothing else")
-}
-
-fn close(a: f64, b: f64, rel: f64) -> bool {
-    (a - b).abs() <= rel * b.abs().max(1e-300)
+    example_file(&format!("lti/{name}"))
 }
 
 fn numbers(v: &Value) -> Vec<f64> {

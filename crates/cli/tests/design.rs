@@ -2,34 +2,13 @@
 //! bundled eight-pole example and `ambkit capacity table` (spec Table 2.3 layout).
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "test helpers")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-use serde_json::Value;
+use common::*;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
+/// An example file under examples/.
 fn example(name: &str) -> String {
-    root().join("examples").join(name).display().to_string()
-}
-
-fn ambkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ambkit"))
-        .args(args)
-        .output()
-        .expect("run ambkit")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = ambkit(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+    example_file(name)
 }
 
 /// Spec 2.12.1: the eight-pole stator's limiting capacity α = (1 + √2)/2 = 1.2071 on a

@@ -6,35 +6,13 @@
     reason = "test helpers fail loudly by design"
 )]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
+mod common;
+
+use common::*;
+
 const EXAMPLE: &str = "examples/lgmss/eight_coil.toml";
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn ambkit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ambkit"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the ambkit binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = ambkit(args);
-    assert!(
-        out.status.success(),
-        "{args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
 
 fn f(v: &Value) -> f64 {
     v.as_f64().expect("a number")
