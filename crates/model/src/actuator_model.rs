@@ -467,6 +467,19 @@ fn read_amplifier(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<Option<f6
     }
 }
 
+/// The pole area, gap and turns every pole-based builder needs, each reported when
+/// missing or invalid; `examples` are the hints for the three keys.
+fn pole_gap_turns(
+    cx: &mut Context<'_>,
+    table: &Table<'_, '_>,
+    examples: [&str; 3],
+) -> (Option<f64>, Option<f64>, Option<f64>) {
+    let area = required_positive(cx, table, "pole_area", Dimension::AREA, examples[0]);
+    let gap = required_positive(cx, table, "gap", Dimension::LENGTH, examples[1]);
+    let turns = required_positive(cx, table, "turns", Dimension::DIMENSIONLESS, examples[2]);
+    (area, gap, turns)
+}
+
 /// A required quantity that must be finite and > 0.
 fn required_positive(
     cx: &mut Context<'_>,
@@ -1356,10 +1369,8 @@ fn read_builder(cx: &mut Context<'_>, table: &Table<'_, '_>, kind: &str) -> Opti
     let mut layout = None;
     let result = match kind {
         "two_horseshoes" => {
-            let pole_area =
-                required_positive(cx, table, "pole_area", Dimension::AREA, "\"17.5 cm^2\"");
-            let gap = required_positive(cx, table, "gap", Dimension::LENGTH, "\"0.75 mm\"");
-            let turns = required_positive(cx, table, "turns", d, "85");
+            let (pole_area, gap, turns) =
+                pole_gap_turns(cx, table, ["\"17.5 cm^2\"", "\"0.75 mm\"", "85"]);
             let stator_iron = segment(cx, table, "stator_iron");
             let rotor_iron = segment(cx, table, "rotor_iron");
             builders::two_horseshoes(&TwoHorseshoesParams {
@@ -1372,10 +1383,8 @@ fn read_builder(cx: &mut Context<'_>, table: &Table<'_, '_>, kind: &str) -> Opti
         }
         "heteropolar" => {
             let angles = pole_angles(cx, table, 2);
-            let pole_area =
-                required_positive(cx, table, "pole_area", Dimension::AREA, "\"6 cm^2\"");
-            let gap = required_positive(cx, table, "gap", Dimension::LENGTH, "\"0.5 mm\"");
-            let turns = required_positive(cx, table, "turns", d, "100");
+            let (pole_area, gap, turns) =
+                pole_gap_turns(cx, table, ["\"6 cm^2\"", "\"0.5 mm\"", "100"]);
             let pole_leg = segment(cx, table, "pole_leg");
             let back_iron = segment(cx, table, "back_iron");
             let rotor_iron = segment(cx, table, "rotor_iron");
@@ -1450,10 +1459,8 @@ fn read_builder(cx: &mut Context<'_>, table: &Table<'_, '_>, kind: &str) -> Opti
         }
         "homopolar" => {
             let angles = pole_angles(cx, table, 2);
-            let pole_area =
-                required_positive(cx, table, "pole_area", Dimension::AREA, "\"6 cm^2\"");
-            let gap = required_positive(cx, table, "gap", Dimension::LENGTH, "\"0.5 mm\"");
-            let turns = required_positive(cx, table, "turns", d, "100");
+            let (pole_area, gap, turns) =
+                pole_gap_turns(cx, table, ["\"6 cm^2\"", "\"0.5 mm\"", "100"]);
             let separation = required_positive(
                 cx,
                 table,
