@@ -40,6 +40,13 @@ pub enum Command {
         #[command(subcommand)]
         command: CapacityCommand,
     },
+    /// Bearing design: the chapter-5 sizing sequence (`size`) and the search over the
+    /// free parameters of spec Table 3.3 (`search`).
+    Design {
+        /// The task.
+        #[command(subcommand)]
+        command: crate::design::DesignCommand,
+    },
     /// Write an HTML report (of the bundled default system when no FILE is given).
     Report(ReportArgs),
     /// Large-gap magnetic suspension (LGMSS): linear model, yaw sweep, control.
@@ -50,6 +57,19 @@ pub enum Command {
     },
     /// Magnetic field (and gradients) of a model's coil array at given points.
     Field(FieldArgs),
+    /// Rotors: natural frequencies and mode shapes, critical speed map, Campbell diagram.
+    Rotor {
+        /// The analysis.
+        #[command(subcommand)]
+        command: crate::rotor::RotorCommand,
+    },
+    /// AMB systems (rotor, sensors, actuators, controllers): stability, Bode, poles and
+    /// zeros, sensitivity, unbalance response, bandwidth sweep.
+    System {
+        /// The analysis.
+        #[command(subcommand)]
+        command: crate::system::SystemCommand,
+    },
 }
 
 /// `ambkit actuator <verb>`.
@@ -322,13 +342,17 @@ pub struct ReportArgs {
 #[derive(Debug, Subcommand)]
 pub enum LgmssCommand {
     /// K matrices (eq. 54), equilibrium currents I_o, A (eq. 39), B (eq. 48) and the
-    /// open-loop eigenvalues at a yaw angle.
+    /// open-loop eigenvalues at a yaw angle; with --exact the model from the
+    /// volume-integrated force and torque, and its difference from the paper's.
     Model(LgmssModelArgs),
     /// Equilibrium currents versus yaw angle 0..360 deg (eq. 60), limits, worst angle,
     /// and the yaw torque of the array itself.
     Yaw(LgmssYawArgs),
     /// Open-loop unstable axes, controllability rank, LQR gain and closed-loop eigenvalues.
     Control(LgmssControlArgs),
+    /// Nonlinear 6-DOF simulation of the core under the LQR loop (scenarios release,
+    /// step, yaw360): summary, time-series CSV and trajectory plot.
+    Simulate(LgmssSimulateArgs),
 }
 
 /// `ambkit lgmss model`.
@@ -339,6 +363,19 @@ pub struct LgmssModelArgs {
     /// Yaw angle of the linearization: degrees, or with a unit ("0.5 rad").
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     pub yaw: String,
+    /// The exact model instead of the paper's: force and torque integrated over the
+    /// core volume, exact equilibrium currents and Jacobians, and the difference from
+    /// the paper's model.
+    #[arg(long)]
+    pub exact: bool,
+    /// Volume quadrature of --exact: Gauss nodes AXIALxRADIALxAZIMUTHAL.
+    #[arg(
+        long,
+        value_name = "AxRxP",
+        default_value = "8x5x12",
+        requires = "exact"
+    )]
+    pub quadrature: String,
     /// Shared options.
     #[command(flatten)]
     pub common: CommonArgs,
@@ -369,6 +406,59 @@ pub struct LgmssControlArgs {
     /// Yaw angle of the design: degrees, or with a unit ("0.5 rad").
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     pub yaw: String,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit lgmss simulate`.
+#[derive(Debug, Args)]
+pub struct LgmssSimulateArgs {
+    /// LGMSS model file (TOML) with an [lgmss] table.
+    pub file: PathBuf,
+    /// Scenario: release (from 5 mm in x, y, z), step (step disturbance force and
+    /// torque) or yaw360 (a smooth 360-degree turn of the commanded yaw).
+    #[arg(long)]
+    pub scenario: String,
+    /// Simulated time in seconds (default 1 s, 10 s for yaw360).
+    #[arg(long, allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+    /// Force model: expansion (second-order field expansion at the actual pose) or
+    /// volume (volume integration over the core; much slower).
+    #[arg(long, default_value = "expansion")]
+    pub model: String,
+    /// Controller: digital (default: the LQR sampled every --sample-time with the
+    /// discrete gains of the zero-order-hold model, currents held between samples,
+    /// RK4 between samples; how real suspensions are controlled, and several hundred
+    /// times faster than real time) or continuous (the LQR at every integrator
+    /// evaluation; implied by --integrator).
+    #[arg(long)]
+    pub controller: Option<String>,
+    /// Sample time of the digital controller: seconds, or with a unit ("1 ms",
+    /// "500 us"); default 1 ms.
+    #[arg(long, allow_hyphen_values = true)]
+    pub sample_time: Option<String>,
+    /// Integrator of the continuous controller: dopri (adaptive Dormand-Prince 5(4),
+    /// rtol 1e-6; the default), rk4 (fixed step) or rosenbrock (fixed-step linearly
+    /// implicit ROS2; not limited by fast closed-loop poles, much faster for stiff
+    /// LQR designs). Implies --controller continuous.
+    #[arg(long)]
+    pub integrator: Option<String>,
+    /// Step in seconds for rk4 (default 1e-5) and rosenbrock (default 1e-3).
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Output sample interval in seconds (default 0.001).
+    #[arg(long)]
+    pub sample: Option<f64>,
+    /// Yaw step of the cached LQR gain table in degrees (default 2).
+    #[arg(long)]
+    pub gain_step: Option<f64>,
+    /// Write the time series (CSV with a header row) to this file.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write position error, attitude error and currents versus time (SVG) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Shared options.
     #[command(flatten)]
     pub common: CommonArgs,

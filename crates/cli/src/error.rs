@@ -35,6 +35,17 @@ pub enum CliError {
     #[error("levitation analysis failed: {0}")]
     #[diagnostic(code(ambkit::levitation))]
     Levitation(#[from] ambkit_levitation::LevitationError),
+    /// A rotor or AMB closed-loop analysis failed, or its input is unusable (a bad
+    /// option, an unknown signal or component: exit code 2; a singular or
+    /// non-converged numerical step: exit code 1).
+    #[error("rotor analysis failed: {0}")]
+    #[diagnostic(code(ambkit::rotor))]
+    Rotor(#[from] ambkit_rotor::RotorError),
+    /// A bearing design failed: a bad choice (exit code 2) or requirements no design
+    /// meets, with the binding constraint named (exit code 1).
+    #[error("design failed: {0}")]
+    #[diagnostic(code(ambkit::design))]
+    Design(#[from] ambkit_design::DesignError),
     /// Rendering a result failed.
     #[error("rendering failed: {0}")]
     #[diagnostic(code(ambkit::render))]
@@ -67,6 +78,20 @@ impl CliError {
             CliError::Levitation(e) => match e {
                 ambkit_levitation::LevitationError::Linear { .. }
                 | ambkit_levitation::LevitationError::Numerical { .. } => 1,
+                _ => 2,
+            },
+            CliError::Rotor(e) => match e {
+                ambkit_rotor::RotorError::MassNotPositiveDefinite { .. }
+                | ambkit_rotor::RotorError::Singular { .. }
+                | ambkit_rotor::RotorError::NoConvergence { .. }
+                | ambkit_rotor::RotorError::Lti(_) => 1,
+                _ => 2,
+            },
+            CliError::Design(e) => match e {
+                ambkit_design::DesignError::NoFeasibleDesign { .. }
+                | ambkit_design::DesignError::NoFeasibleAmplifier { .. }
+                | ambkit_design::DesignError::AmplifierTooSmall { .. }
+                | ambkit_design::DesignError::Infeasible { .. } => 1,
                 _ => 2,
             },
             CliError::BrokenPipe => 0,

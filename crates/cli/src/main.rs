@@ -5,12 +5,15 @@
 mod actuator;
 mod args;
 mod capacity;
+mod design;
 mod error;
 mod field;
 mod lgmss;
 mod lti;
 mod output;
 mod report;
+mod rotor;
+mod system;
 
 use std::process::ExitCode;
 
@@ -61,12 +64,16 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Capacity { command } => match command {
             CapacityCommand::Table(a) => capacity::table::run(a),
         },
+        Command::Design { command } => design::run(command),
         Command::Report(a) => report::run(a),
         Command::Lgmss { command } => match command {
             LgmssCommand::Model(a) => lgmss::model::run(a),
             LgmssCommand::Yaw(a) => lgmss::yaw::run(a),
             LgmssCommand::Control(a) => lgmss::control::run(a),
+            LgmssCommand::Simulate(a) => lgmss::simulate::run(a),
         },
         Command::Field(a) => field::run(a),
+        Command::Rotor { command } => rotor::run(command),
+        Command::System { command } => system::run(command),
     }
 }

@@ -51,51 +51,99 @@ const DEFAULT_LGMSS: (&str, &str) = (
     include_str!("../../../examples/lgmss/eight_coil.toml"),
 );
 
+/// The bundled rotor of the default report (spec 8.15.1).
+const DEFAULT_ROTOR: (&str, &str) = (
+    "examples/rotor/pinned_beam.toml",
+    include_str!("../../../examples/rotor/pinned_beam.toml"),
+);
+
+/// The bundled bearing design of the default report (spec 5.3).
+const DEFAULT_DESIGN: (&str, &str) = (
+    "examples/design/sec_5_3.toml",
+    include_str!("../../../examples/design/sec_5_3.toml"),
+);
+
 /// The sample interval of the discretization section (spec 7.19 uses 100 us).
 const REPORT_SAMPLE_TIME: f64 = 1e-4;
 
+/// The kind of model a file holds, from the first table header that names one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FileKind {
+    Rotor,
+    Lgmss,
+    Actuator,
+    Design,
+    Lti,
+}
+
+/// What `path` defines: `[rotor]`, `[lgmss]`, `[actuator]` or `[requirements]` (a
+/// design spec) headers decide; anything else is read as an LTI model.
+fn file_kind(path: &Path) -> FileKind {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return FileKind::Lti;
+    };
+    let headers = [
+        ("rotor", FileKind::Rotor),
+        ("lgmss", FileKind::Lgmss),
+        ("actuator", FileKind::Actuator),
+        ("requirements", FileKind::Design),
+    ];
+    for line in text.lines() {
+        let name = line.trim_start().trim_start_matches('[');
+        if line.trim_start().starts_with('[')
+            && let Some((_, kind)) = headers.iter().find(|(h, _)| {
+                name.strip_prefix(h)
+                    .is_some_and(|rest| rest.starts_with([']', '.']))
+            })
+        {
+            return *kind;
+        }
+    }
+    FileKind::Lti
+}
+
 /// Runs the subcommand.
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
-    let lgmss = match &args.file {
-        None => vec![ambkit_model::parse_lgmss_model(
-            DEFAULT_LGMSS.1,
-            DEFAULT_LGMSS.0,
-        )?],
-        Some(path) if is_lgmss_file(path) => vec![super::lgmss::load(path)?],
-        Some(_) => Vec::new(),
-    };
-    let actuators = match &args.file {
-        Some(_) if !lgmss.is_empty() => Vec::new(),
-        None => DEFAULT_ACTUATORS
-            .iter()
-            .map(|(name, text)| ambkit_model::parse_actuator_model(text, name))
-            .collect::<Result<Vec<_>, _>>()?,
-        Some(path) if is_actuator_file(path) => vec![super::actuator::load(path)?],
-        Some(_) => Vec::new(),
-    };
-    let models = match &args.file {
-        Some(_) if !actuators.is_empty() || !lgmss.is_empty() => Vec::new(),
-        Some(path) => vec![super::lti::load(path)?],
-        None => DEFAULT_MODELS
-            .iter()
-            .map(|(name, text)| parse_lti_model(text, name, Path::new(".")))
-            .collect::<Result<Vec<_>, _>>()?,
-    };
     let title = match &args.file {
         Some(path) => format!("ambkit report: {}", path.display()),
         None => "ambkit report: bundled default system".to_string(),
     };
     let mut report = HtmlReport::new(title)
-        .subtitle("Linear systems (eigenvalues, frequency and step response, discretization, margins) and magnetic actuators (forces, K_i, K_x, inductance, slew rate, force maps)")
+        .subtitle("Linear systems (eigenvalues, frequency and step response, discretization, margins), magnetic actuators (forces, K_i, K_x, inductance, slew rate, force maps), large-gap suspension, rotors and AMB closed loops (modes, stability, poles and zeros, sensitivity) and bearing design (sizing sequence, design search)")
         .meta("ambkit", env!("CARGO_PKG_VERSION"));
-    for model in &models {
-        report.push_section(model_section(model)?);
-    }
-    for a in &actuators {
-        report.push_section(super::actuator::report_section(a)?);
-    }
-    for m in &lgmss {
-        report.push_section(super::lgmss::report_section(m)?);
+    match &args.file {
+        None => {
+            for (name, text) in DEFAULT_MODELS {
+                let model = parse_lti_model(text, name, Path::new("."))?;
+                report.push_section(model_section(&model)?);
+            }
+            for (name, text) in DEFAULT_ACTUATORS {
+                let a = ambkit_model::parse_actuator_model(text, name)?;
+                report.push_section(super::actuator::report_section(&a)?);
+            }
+            let m = ambkit_model::parse_lgmss_model(DEFAULT_LGMSS.1, DEFAULT_LGMSS.0)?;
+            report.push_section(super::lgmss::report_section(&m)?);
+            let r = ambkit_model::parse_rotor_model(DEFAULT_ROTOR.1, DEFAULT_ROTOR.0)?;
+            report.push_section(super::rotor::report_section(&r)?);
+            let spec = ambkit_model::parse_design_spec(
+                DEFAULT_DESIGN.1,
+                DEFAULT_DESIGN.0,
+                Path::new("."),
+            )?;
+            report.push_section(super::design::report_section(&spec)?);
+        }
+        Some(path) => {
+            let section = match file_kind(path) {
+                FileKind::Rotor => super::rotor::report_section(&super::rotor::load(path)?)?,
+                FileKind::Lgmss => super::lgmss::report_section(&super::lgmss::load(path)?)?,
+                FileKind::Actuator => {
+                    super::actuator::report_section(&super::actuator::load(path)?)?
+                }
+                FileKind::Design => super::design::report_section(&super::design::load(path)?)?,
+                FileKind::Lti => model_section(&super::lti::load(path)?)?,
+            };
+            report.push_section(section);
+        }
     }
     let path = args.out.join("index.html");
     write_file(&path, report.render().as_bytes())?;
@@ -103,21 +151,6 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
         print(&format!("report written to {}\n", path.display()))?;
     }
     Ok(())
-}
-
-/// True when the file at `path` defines an `[lgmss]` (read as an LGMSS model).
-fn is_lgmss_file(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .is_ok_and(|text| text.lines().any(|l| l.trim_start().starts_with("[lgmss")))
-}
-
-/// True when the file at `path` defines an `[actuator]` (read as an actuator model).
-fn is_actuator_file(path: &Path) -> bool {
-    std::fs::read_to_string(path).is_ok_and(|text| {
-        text.lines().any(|l| {
-            l.trim_start().starts_with("[actuator") || l.trim_start().starts_with("[[actuator")
-        })
-    })
 }
 
 /// Every analysis of one model as a report section.

@@ -183,3 +183,138 @@ fn field_matches_the_library_at_a_point() {
     ]);
     assert!(plain.get("gradient_T_per_m").is_none());
 }
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array().expect("an array").iter().map(f).collect()
+}
+
+/// `lgmss model --exact --json` (issue 6, items 8-9): the contract keys of the
+/// paper's model plus `model_kind`, `exact` and `difference_from_paper`; the
+/// volume-integrated wrench at the exact I_o balances gravity (1e-12 of m_c g),
+/// the paper's model is carried unchanged beside it (its A and I_o equal those of
+/// the plain command to 1e-12), and the stiffnesses differ by a few to tens of
+/// percent for the example core.
+#[test]
+fn model_exact_json_balances_the_volume_wrench_and_reports_the_difference() {
+    let v = json(&["lgmss", "model", EXAMPLE, "--exact", "--json"]);
+    let paper = json(&["lgmss", "model", EXAMPLE, "--json"]);
+    for key in ["equilibrium_currents_A", "a", "b", "eigenvalues", "k"] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["model_kind"], "exact");
+    assert!(paper.get("model_kind").is_none());
+    assert!(paper.get("difference_from_paper").is_none());
+    assert_eq!(v["a"].as_array().unwrap().len(), 12);
+    assert_eq!(v["b"][0].as_array().unwrap().len(), 8);
+    assert_eq!(v["eigenvalues"].as_array().unwrap().len(), 12);
+    let mg = f(&v["mass_kg"]) * f(&v["gravity_m_per_s2"]);
+    let l = 0.05;
+    let force = numbers(&v["equilibrium_force_N"]);
+    let torque = numbers(&v["equilibrium_torque_N_m"]);
+    assert!((force[2] - mg).abs() < 1e-12 * mg, "{force:?}");
+    assert!(force[0].abs() < 1e-12 * mg && force[1].abs() < 1e-12 * mg);
+    assert!(
+        torque.iter().all(|t| t.abs() < 1e-12 * mg * l),
+        "{torque:?}"
+    );
+    assert!(f(&v["exact"]["equilibrium_residual_relative"]) < 1e-12);
+    assert_eq!(
+        numbers(&v["exact"]["quadrature_nodes"]),
+        vec![8.0, 5.0, 12.0]
+    );
+    let d = &v["difference_from_paper"];
+    let (ip, ip_plain) = (
+        numbers(&d["equilibrium_currents_A"]),
+        numbers(&paper["equilibrium_currents_A"]),
+    );
+    for (a, b) in ip.iter().zip(&ip_plain) {
+        assert!(close(*a, *b, 1e-12), "{a} vs {b}");
+    }
+    for (ra, rb) in d["a"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(paper["a"].as_array().unwrap())
+    {
+        for (a, b) in numbers(ra).iter().zip(numbers(rb)) {
+            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} vs {b}");
+        }
+    }
+    // The exact currents differ from the paper's (the lift of the paper's I_o
+    // falls short by the finite-size terms).
+    let ie = numbers(&v["equilibrium_currents_A"]);
+    let rel = f(&d["currents_relative"]);
+    assert!(rel > 1e-3 && rel < 0.5, "{rel}");
+    assert!(
+        ie.iter()
+            .zip(&ip)
+            .any(|(a, b)| (a - b).abs() > 1e-3 * b.abs())
+    );
+    assert!(f(&d["paper_currents_residual"][5]).abs() > 1e-3 * mg);
+    let smax = f(&d["stiffness_max_relative"]);
+    assert!(smax > 1e-2 && smax < 1.0, "{smax}");
+    // dF_z/dz: exact vs paper, the stated relative difference.
+    let kz_exact = f(&v["exact"]["magnetic_jacobian"][5][5]);
+    let kz_paper = f(&d["magnetic_jacobian"][5][5]);
+    let kz_rel = f(&d["stiffness_relative"][5][5]);
+    assert!(close(kz_rel, (kz_exact - kz_paper) / kz_paper.abs(), 1e-12));
+    assert!(kz_rel.abs() > 1e-2, "{kz_rel}");
+    assert_eq!(d["eigenvalues"].as_array().unwrap().len(), 12);
+    assert!(f(&d["b_max_relative"]) > 1e-3);
+}
+
+/// `--quadrature`: a coarser rule gives nearly the same exact model (4x3x8 vs
+/// the default 8x5x12: A within 1e-3 of each row's scale), text output carries
+/// the comparison tables, and bad node counts or `--quadrature` without
+/// `--exact` exit 2.
+#[test]
+fn model_exact_quadrature_text_and_bad_arguments() {
+    let fine = json(&["lgmss", "model", EXAMPLE, "--exact", "--json"]);
+    let coarse = json(&[
+        "lgmss",
+        "model",
+        EXAMPLE,
+        "--exact",
+        "--quadrature",
+        "4x3x8",
+        "--json",
+    ]);
+    for (ra, rb) in fine["a"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(coarse["a"].as_array().unwrap())
+    {
+        let (ra, rb) = (numbers(ra), numbers(rb));
+        let scale = ra.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for (a, b) in ra.iter().zip(&rb) {
+            assert!((a - b).abs() <= 1e-3 * scale, "{a} vs {b}");
+        }
+    }
+    let out = ambkit(&["lgmss", "model", EXAMPLE, "--exact"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for want in [
+        "Exact model (issue 6, item 9)",
+        "Stiffness, exact vs paper",
+        "dF_z/dz",
+        "Eigenvalues of A, exact vs paper",
+    ] {
+        assert!(text.contains(want), "missing {want:?} in {text}");
+    }
+    for args in [
+        vec![
+            "lgmss",
+            "model",
+            EXAMPLE,
+            "--exact",
+            "--quadrature",
+            "8x0x12",
+        ],
+        vec!["lgmss", "model", EXAMPLE, "--exact", "--quadrature", "8x5"],
+        vec!["lgmss", "model", EXAMPLE, "--quadrature", "8x5x12"],
+    ] {
+        let out = ambkit(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+    }
+}

@@ -69,6 +69,20 @@ pub enum DesignError {
         /// What failed and why.
         what: String,
     },
+    /// A design search found no candidate meeting every constraint.
+    #[error(
+        "no feasible design among {candidates} candidates: the binding constraint is the {}; \
+         rejected: {tally}",
+        binding.describe()
+    )]
+    NoFeasibleDesign {
+        /// Number of candidates evaluated.
+        candidates: usize,
+        /// The constraint that rejected the most candidates with valid choices.
+        binding: crate::search::Rejection,
+        /// Rejections per constraint, in words.
+        tally: String,
+    },
     /// A catalog text could not be parsed.
     #[error("amplifier catalog line {line}: {message}")]
     CatalogParse {

@@ -6,7 +6,9 @@
 //! ([`SelectionLaw`], [`coil_factors`], [`size_coils`]), stator iron geometry
 //! ([`StatorParams`], [`pole_geometry`], [`coil_space_radius`], [`bearing_mass`]),
 //! amplifier catalogs and matching ([`AmplifierCatalog`], [`select_amplifier`]) and the
-//! chapter-5 design sequence ([`Requirements`], [`DesignChoices`], [`design`]).
+//! chapter-5 design sequence ([`Requirements`], [`DesignChoices`], [`design`]), and the
+//! design search over the free parameters of Table 3.3 ([`SearchSpace`], [`search`],
+//! [`Objective`], Pareto fronts).
 //! All quantities are SI; errors are [`DesignError`] values naming the field and range.
 //!
 //! Depends only on `ambkit-magnetics` (for `MU0`); it must not depend on the model
@@ -18,6 +20,7 @@ mod amplifier;
 mod capacity;
 mod coil;
 mod error;
+mod search;
 mod sequence;
 mod stator;
 
@@ -35,9 +38,15 @@ pub use coil::{
     biased_coil_rms_ampere_turns, coil_factors, rms_ampere_turns, size_coils,
 };
 pub use error::{DesignError, Result};
+pub use search::{
+    COPPER_RESISTIVITY_20C, DesignMetrics, Objective, ParetoFront, Rejection, RejectionCount,
+    SearchConstraints, SearchOptions, SearchOutcome, SearchSpace, SearchedDesign, StatorMaterial,
+    pareto_indices, search,
+};
 pub use sequence::{
-    Design, DesignChoices, IronRatioChoice, NormalizedStator, Requirements, TurnsRounding, design,
-    linear_bias_ratio, normalized_stator, required_gap_area, unit_kva,
+    Design, DesignChoices, IronRatioChoice, NormalizedStator, Requirements, StatorRequirements,
+    StatorSizing, TurnsRounding, design, design_with_capacity, linear_bias_ratio,
+    normalized_stator, required_gap_area, size_stator, unit_kva,
 };
 pub use stator::{
     BearingMass, CoilPacking, Densities, JournalSpeed, PoleGeometry, StatorParams,

@@ -96,6 +96,9 @@ pub struct DesignChoices {
     pub flux_splitting: f64,
     /// Iron ratio rule.
     pub iron_ratio: IronRatioChoice,
+    /// Journal radius `r_j`, m; `None`: the back-iron minimum (spec 3.4), as in 5.2-5.4.
+    /// A chosen radius must not be below that minimum (3.6 rounds 2.9 cm up to 3.0 cm).
+    pub journal_radius: Option<f64>,
     /// Required linear range `f_lin/f_max` in (0, 1]; `None`: `f_RMS/f_max`.
     pub linear_fraction: Option<f64>,
     /// Largest allowed biasing ratio `I_b/I_sat` (0.5 = full linearity).
@@ -126,6 +129,7 @@ impl DesignChoices {
             saturation: 2.2,
             flux_splitting: 1.0,
             iron_ratio: IronRatioChoice::SquareJournal,
+            journal_radius: None,
             linear_fraction: None,
             max_bias_ratio: 0.5,
             amplifier: AmplifierChoice::Cheapest,
@@ -264,26 +268,43 @@ pub fn design(
     choices: &DesignChoices,
     catalog: &AmplifierCatalog,
 ) -> Result<Design> {
+    let capacity = capacity_factor(choices.n_poles, choices.arrangement)?;
+    design_with_capacity(req, choices, catalog, &capacity)
+}
+
+/// Checks the requirements (every field positive or non-negative as documented).
+pub(crate) fn validate_requirements(req: &Requirements) -> Result<()> {
+    req.validate()
+}
+
+/// [`design`] with the stator's capacity factor already computed (it must be the one of
+/// `choices.n_poles` and `choices.arrangement`); used by searches that reuse it.
+pub fn design_with_capacity(
+    req: &Requirements,
+    choices: &DesignChoices,
+    catalog: &AmplifierCatalog,
+    capacity: &CapacityFactor,
+) -> Result<Design> {
     req.validate()?;
     if catalog.amplifiers.is_empty() {
         return Err(DesignError::EmptyCatalog);
     }
     check_positive("saturation", choices.saturation)?;
-    let capacity = capacity_factor(choices.n_poles, choices.arrangement)?;
-    let gap_area = required_gap_area(req.peak_force, capacity.alpha, choices.saturation)?;
-    let mut params = StatorParams {
-        n_poles: choices.n_poles,
-        iron_ratio: 0.5,
-        gap: req.gap,
-        shaft_radius: req.shaft_radius,
-        flux_splitting: choices.flux_splitting,
-        gap_area,
-    };
-    params.iron_ratio = match choices.iron_ratio {
-        IronRatioChoice::Fixed(f) => f,
-        IronRatioChoice::SquareJournal => square_journal_iron_ratio(&params)?,
-    };
-    let pole = pole_geometry(&params, None)?;
+    if capacity.n_poles != choices.n_poles || capacity.arrangement != choices.arrangement {
+        return Err(DesignError::InvalidParameter {
+            field: "capacity factor",
+            value: capacity.n_poles as f64,
+            valid: "the capacity factor of the chosen number of poles and arrangement",
+        });
+    }
+    let capacity = capacity.clone();
+    let (gap_area, iron_ratio, pole) = iron_geometry(
+        req.peak_force,
+        req.gap,
+        req.shaft_radius,
+        choices,
+        &capacity,
+    )?;
     let stator = normalized_stator(&capacity, gap_area, req.gap, choices.saturation)?;
     let kva1 = unit_kva(&stator, req.slew_rate)?;
     let linear_fraction = choices
@@ -308,22 +329,10 @@ pub fn design(
     let rms_perturbation_current = req.rms_force / (stator.gain * turns * turns * bias_current);
     let rms_ampere_turns = turns * bias_current.hypot(rms_perturbation_current);
     let coil_area = choices.coil_limits.area_for(rms_ampere_turns)?;
-    let coil_radius = coil_space_radius(choices.coil_packing, choices.n_poles, &pole, coil_area)?;
-    let r_s = outer_radius(coil_radius, choices.flux_splitting, pole.pole_width)?;
-    let mass = bearing_mass(
-        choices.n_poles,
-        &pole,
-        req.shaft_radius,
-        coil_radius,
-        r_s,
-        coil_area,
-        choices.coil_limits.copper_factor,
-        &choices.densities,
-        req.peak_force,
-    )?;
+    let package = package(req.peak_force, req.shaft_radius, choices, &pole, coil_area)?;
     Ok(Design {
         capacity,
-        iron_ratio: params.iron_ratio,
+        iron_ratio,
         pole,
         stator,
         unit_kva: kva1,
@@ -337,8 +346,8 @@ pub fn design(
         rms_perturbation_current,
         rms_ampere_turns,
         coil_area,
-        coil_radius,
-        outer_radius: r_s,
+        coil_radius: package.coil_radius,
+        outer_radius: package.outer_radius,
         leakage_iron_ratio_limit: leakage_iron_ratio_limit(pole.journal_radius, req.gap)?,
         journal_speed: journal_speed(
             pole.journal_radius,
@@ -346,6 +355,149 @@ pub fn design(
             choices.max_surface_speed,
             choices.max_dn,
         )?,
+        mass: package.mass,
+    })
+}
+
+/// Gap area, iron ratio and pole geometry for the capacity `peak_force` (spec 3.4).
+fn iron_geometry(
+    peak_force: f64,
+    gap: f64,
+    shaft_radius: f64,
+    choices: &DesignChoices,
+    capacity: &CapacityFactor,
+) -> Result<(f64, f64, PoleGeometry)> {
+    let gap_area = required_gap_area(peak_force, capacity.alpha, choices.saturation)?;
+    let mut params = StatorParams {
+        n_poles: choices.n_poles,
+        iron_ratio: 0.5,
+        gap,
+        shaft_radius,
+        flux_splitting: choices.flux_splitting,
+        gap_area,
+    };
+    params.iron_ratio = match choices.iron_ratio {
+        IronRatioChoice::Fixed(f) => f,
+        IronRatioChoice::SquareJournal => square_journal_iron_ratio(&params)?,
+    };
+    let pole = pole_geometry(&params, choices.journal_radius)?;
+    Ok((gap_area, params.iron_ratio, pole))
+}
+
+/// Coil-space radius, outer radius and weights around the poles (spec 3.4, 5.3.6).
+struct Package {
+    coil_radius: f64,
+    outer_radius: f64,
+    mass: BearingMass,
+}
+
+fn package(
+    peak_force: f64,
+    shaft_radius: f64,
+    choices: &DesignChoices,
+    pole: &PoleGeometry,
+    coil_area: f64,
+) -> Result<Package> {
+    let coil_radius = coil_space_radius(choices.coil_packing, choices.n_poles, pole, coil_area)?;
+    let outer_radius = outer_radius(coil_radius, choices.flux_splitting, pole.pole_width)?;
+    let mass = bearing_mass(
+        choices.n_poles,
+        pole,
+        shaft_radius,
+        coil_radius,
+        outer_radius,
+        coil_area,
+        choices.coil_limits.copper_factor,
+        &choices.densities,
+        peak_force,
+    )?;
+    Ok(Package {
+        coil_radius,
+        outer_radius,
         mass,
+    })
+}
+
+/// Requirements of a stator sized without an amplifier (the chapter-3 sequence, 3.6):
+/// the coil area comes from the coil sizing of 3.1-3.2 rather than from the amplifier.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StatorRequirements {
+    /// Peak force `f_max`, N (worst direction).
+    pub peak_force: f64,
+    /// Nominal gap `g0`, m.
+    pub gap: f64,
+    /// Rotor shaft radius `r_r`, m.
+    pub shaft_radius: f64,
+    /// Maximum shaft speed, rad/s (0: not checked).
+    pub max_speed: f64,
+    /// Coil cross-section `A_c`, m², per coil side.
+    pub coil_area: f64,
+}
+
+/// A stator sized by the chapter-3 sequence (spec 3.6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StatorSizing {
+    /// Capacity factor of the stator.
+    pub capacity: CapacityFactor,
+    /// Gap area `A_g`, m².
+    pub gap_area: f64,
+    /// Iron ratio used.
+    pub iron_ratio: f64,
+    /// Pole geometry.
+    pub pole: PoleGeometry,
+    /// Coil area `A_c`, m².
+    pub coil_area: f64,
+    /// Coil-space radius `r_c`, m.
+    pub coil_radius: f64,
+    /// Outer radius `r_s`, m.
+    pub outer_radius: f64,
+    /// Leakage upper limit of the iron ratio.
+    pub leakage_iron_ratio_limit: f64,
+    /// Journal speed check.
+    pub journal_speed: JournalSpeed,
+    /// Weights and package.
+    pub mass: BearingMass,
+}
+
+/// Sizes the iron and coil space of a stator for a given coil area (spec 3.6: gap area,
+/// journal radius, pole width, axial length, coil-space and outer radius, weights).
+pub fn size_stator(req: &StatorRequirements, choices: &DesignChoices) -> Result<StatorSizing> {
+    check_positive("peak_force", req.peak_force)?;
+    check_positive("gap", req.gap)?;
+    check_non_negative("shaft_radius", req.shaft_radius)?;
+    check_non_negative("max_speed", req.max_speed)?;
+    check_positive("coil_area", req.coil_area)?;
+    check_positive("saturation", choices.saturation)?;
+    let capacity = capacity_factor(choices.n_poles, choices.arrangement)?;
+    let (gap_area, iron_ratio, pole) = iron_geometry(
+        req.peak_force,
+        req.gap,
+        req.shaft_radius,
+        choices,
+        &capacity,
+    )?;
+    let package = package(
+        req.peak_force,
+        req.shaft_radius,
+        choices,
+        &pole,
+        req.coil_area,
+    )?;
+    Ok(StatorSizing {
+        capacity,
+        gap_area,
+        iron_ratio,
+        pole,
+        coil_area: req.coil_area,
+        coil_radius: package.coil_radius,
+        outer_radius: package.outer_radius,
+        leakage_iron_ratio_limit: leakage_iron_ratio_limit(pole.journal_radius, req.gap)?,
+        journal_speed: journal_speed(
+            pole.journal_radius,
+            req.max_speed,
+            choices.max_surface_speed,
+            choices.max_dn,
+        )?,
+        mass: package.mass,
     })
 }

@@ -308,9 +308,9 @@ impl Default for Densities {
 pub struct BearingMass {
     /// Stator iron: back-iron ring `π(r_s² − r_c²) ℓ` plus poles `n w (r_c − r_p) ℓ`, kg.
     pub stator_iron: f64,
-    /// All coils: `n k_cu ρ_cu · 2 A_c · l_turn`, kg, with mean turn length
-    /// `l_turn = 2(ℓ + w + t)` (rectangular turn through the coil-side centres),
-    /// `t = A_c/(r_c − r_p)` the
+    /// All coils: `n k_cu ρ_cu A_c l_turn`, kg: each coil is a bundle of cross-section
+    /// `A_c` (one coil side) swept along the mean turn length `l_turn = 2(ℓ + w + t)`
+    /// (rectangular turn through the coil-side centres), `t = A_c/(r_c − r_p)` the
     /// coil-side thickness.
     pub coils: f64,
     /// Journal `π ρ ℓ (r_j² − r_r²)`, kg.
@@ -362,7 +362,7 @@ pub fn bearing_mass(
     let stator_iron = densities.stator_iron * iron_area * l;
     let t = coil_area / (coil_radius - pole.pole_radius);
     let turn = 2.0 * (l + w + t);
-    let coils = n * copper_factor * densities.copper * 2.0 * coil_area * turn;
+    let coils = n * copper_factor * densities.copper * coil_area * turn;
     let journal = PI * densities.journal * l * (pole.journal_radius.powi(2) - shaft_radius.powi(2));
     let total = stator_iron + coils + journal;
     let axial_length = l + 2.0 * t;

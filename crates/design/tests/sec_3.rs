@@ -91,7 +91,7 @@ fn sec_3_6_params() -> StatorParams {
 }
 
 /// 3.6: A_g = 0.000504 m², r_j >= 2.9 cm, w = 1.87 cm, l = 2.70 cm (r_j = 3.0 cm chosen).
-/// Exact: A_g = 5.0383e-4 m², r_j,min = 2.9034 cm, w = 1.8665 cm, l = 2.6993 cm.
+/// Exact: A_g = 5.0383e-4 m², r_j,min = 2.9034 cm, w = 1.8665 cm, l = 2.6994 cm.
 #[test]
 fn sec_3_6_gap_area_journal_pole() {
     let p = sec_3_6_params();
@@ -168,4 +168,48 @@ fn sec_3_4_bad_geometry_inputs() {
             .to_string()
             .contains("flux_splitting")
     );
+}
+
+/// 3.6 as one call of the chapter-3 sequence (`size_stator`): six independent poles,
+/// f_i = 0.6, γ = 0.5, B_sat = 1.2 T, g = 0.2 mm, r_r = 2 cm, r_j chosen 3.0 cm, a fully
+/// packed coil of A_c = 0.4 cm². Same exact values as the step-by-step tests above
+/// (A_g 5.0383e-4 m², w 1.8665 cm, l 2.6994 cm, r_c 3.7813 cm, r_s 4.7146 cm; printed
+/// 0.000504, 1.87, 2.70, 4.21, 5.14: errata 22). Tolerance 1e-4 cm.
+#[test]
+fn sec_3_6_size_stator_sequence() {
+    use ambkit_design::{DesignChoices, IronRatioChoice, StatorRequirements, size_stator};
+    let mut c = DesignChoices::section_5_3();
+    c.n_poles = 6;
+    c.arrangement = CoilArrangement::Independent;
+    c.saturation = 1.2;
+    c.flux_splitting = 0.5;
+    c.iron_ratio = IronRatioChoice::Fixed(0.6);
+    c.journal_radius = Some(0.03);
+    c.coil_packing = CoilPacking::FullyPacked;
+    let req = StatorRequirements {
+        peak_force: 500.0,
+        gap: 0.2e-3,
+        shaft_radius: 0.02,
+        max_speed: 0.0,
+        coil_area: 0.4e-4,
+    };
+    let s = size_stator(&req, &c).unwrap();
+    assert!(close(s.gap_area * 1e4, 5.0383, 1e-4), "{}", s.gap_area);
+    assert!(close(s.pole.journal_radius, 0.03, 1e-15));
+    assert!(
+        close(s.pole.pole_width * 100.0, 1.8665, 1e-4),
+        "{:?}",
+        s.pole
+    );
+    assert!(
+        close(s.pole.axial_length * 100.0, 2.6994, 1e-4),
+        "{:?}",
+        s.pole
+    );
+    assert!(close(s.coil_radius * 100.0, 3.7813, 1e-4));
+    assert!(close(s.outer_radius * 100.0, 4.7146, 1e-4));
+    assert!(s.iron_ratio < s.leakage_iron_ratio_limit);
+    // A journal below the back-iron minimum (2.9034 cm) is refused.
+    c.journal_radius = Some(0.028);
+    assert!(size_stator(&req, &c).is_err());
 }

@@ -135,11 +135,11 @@ fn sec_5_3_completed_design_weights() {
     let m = d.mass;
     let rel = |a: f64, b: f64| ((a - b) / b).abs() < 1e-3;
     assert!(rel(m.stator_iron, 8.6538), "{}", m.stator_iron);
-    assert!(rel(m.coils, 4.2299), "{}", m.coils);
+    assert!(rel(m.coils, 2.1150), "{}", m.coils);
     assert!(rel(m.journal, 5.3225), "{}", m.journal);
-    assert!(rel(m.total, 18.206), "{}", m.total);
+    assert!(rel(m.total, 16.091), "{}", m.total);
     assert!(
-        rel(m.capacity_per_weight, 36.406),
+        rel(m.capacity_per_weight, 41.191),
         "{}",
         m.capacity_per_weight
     );

@@ -2,6 +2,7 @@
 //! one loop (100 A, diameter 0.1 m) at 1e5 and 1e6 points, the ring of 8
 //! rotated loops at 1e4 points, and the full expansion of the eight-coil LGMSS
 //! array at one point. Inputs regenerated bit-for-bit with SplitMix64.
+//! The peers run on one thread: compare with `RAYON_NUM_THREADS=1`.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,

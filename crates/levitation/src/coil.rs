@@ -5,7 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::LevitationError;
 use crate::field::{FieldExpansion, MU_0};
-use crate::filament::{Kernel, WIRE_REL, expansion_from_jets, loop_kernel};
+use crate::filament::{
+    Kernel, WIRE_REL, expansion_from_jets, fast_radius, loop_kernel, loop_kernel_f64,
+};
 use crate::jet::{Jet2, Real};
 use crate::quadrature::{bernstein, gauss_legendre, nodes_for};
 
@@ -443,6 +445,24 @@ impl Coil {
     /// [`Self::quadrature_nodes`]).
     pub fn field_per_ampere(&self, point: [f64; 3]) -> Result<[f64; 3], LevitationError> {
         self.check_point(point)?;
+        // A filament in f64 takes the vectorizable kernel; the generic one serves the jets.
+        if let Winding::Filament { radius } = self.winding
+            && fast_radius(radius)
+        {
+            let l = self.pose.local_of(point);
+            return match loop_kernel_f64(l[0], l[1], l[2], radius) {
+                Kernel::Field(b) => {
+                    let k = 0.5 * MU_0 * radius * f64::from(self.turns);
+                    Ok(self.pose.global_of(b.map(|c| c * k)))
+                }
+                Kernel::OnWire(distance) => Err(LevitationError::OnWire {
+                    owner: self.name.clone(),
+                    point,
+                    distance,
+                    limit: WIRE_REL * radius,
+                }),
+            };
+        }
         self.eval(point, point)
     }
 

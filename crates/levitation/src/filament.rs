@@ -33,6 +33,19 @@
 //! yields B, `[dB]` and the second-order gradients by exact forward-mode
 //! differentiation. Cost: O(1) per point, about 5 `cel` iterations (quadratic
 //! convergence; more only within ~1e-6 radii of the wire).
+//!
+//! # The f64 kernel
+//!
+//! [`CircularLoop::field`] and [`CircularLoop::field_at_points`] need only
+//! the value, and use a second implementation of the same two branches
+//! (`loop_lanes`): the elliptic pair comes from the arithmetic-geometric mean
+//! of `beta` and `alpha` (two to four steps of one square root each in the
+//! bulk), and a single division serves `H`, `J1` and `J0 - J1`; no `1/rho`,
+//! no data-dependent branch per point. Batches go through it eight points at
+//! a time, all lanes taking the same number of AGM steps, so the compiler
+//! vectorizes it. It agrees with the generic kernel to a few units of
+//! rounding (tests/fast_kernel.rs: 1e-13 relative to |B|, observed below
+//! 5e-15), and is about 2.5 times faster per point on one thread.
 
 use crate::error::LevitationError;
 use crate::field::{FieldExpansion, MU_0};
@@ -121,6 +134,167 @@ fn cel_pair<T: Real>(kc0: T) -> (T, T) {
     }
     let den = (m * (m + p)).recip() * core::f64::consts::FRAC_PI_2;
     ((a1 * m + b1) * den, (a2 * m + b2) * den)
+}
+
+/// Relative size of `c_n / a_n` at which the AGM of [`loop_lanes`] stops: one
+/// more step and Gauss's correction `M = a - c^2 / (4 a)` then leave a
+/// relative error of order `TOL^8 / 3000 < 1e-19`.
+const AGM_TOL: f64 = 1e-2;
+/// Upper bound on AGM steps (7 suffice at `WIRE_REL`).
+const AGM_MAX_STEPS: usize = 40;
+/// Radii (m) for which every intermediate of [`loop_lanes`] stays within the
+/// normal f64 range (its one division takes a product of ten lengths, between
+/// about `1e-28 a^10` next to the wire and `1e9 a^10`).
+const FAST_RADIUS_MIN: f64 = 1e-25;
+/// See [`FAST_RADIUS_MIN`].
+const FAST_RADIUS_MAX: f64 = 1e25;
+/// Points per block of the batch kernel (independent dependency chains for
+/// the pipelined square roots; the compiler packs pairs of lanes).
+pub(crate) const LANES: usize = 8;
+
+/// The f64 loop kernel for `N` points at once, written lane by lane so that
+/// it vectorizes: `[B_x, B_y, B_z] / (mu0 I a / 2)` in the local frame and,
+/// per lane, whether the point is off the wire (`alpha^2 > (WIRE_REL a)^2`;
+/// lanes on the wire or with non-finite values hold garbage). Same formulas
+/// and branch rule as [`loop_kernel`] (module docs), but the elliptic branch
+/// uses the arithmetic-geometric mean `M = AGM(beta, alpha)` (steps
+/// `a' = (a + b)/2`, `b' = sqrt(a b)`, `c' = (a - b)/2`, from `a = beta`,
+/// `b = alpha`) and `C = sum_{n>=1} 2^(n-1) c_n^2` instead of `cel`. With
+/// `W = 2 a rho` and `u = (alpha^2 + beta^2) / 2`, the Legendre forms
+/// `J1 = 2/(pi beta^3) (B/kc^2 - D)` and `J0 - J1 = 4/(pi beta^3) D` (`B`,
+/// `D` the associate complete integrals, `m = 4 a rho / beta^2`) become
+///
+/// ```text
+/// J1 = (W^2 - u C) / (W alpha^2 beta^2 M),   J0 - J1 = (W + C) / (W beta^2 M),
+/// H = J1 / rho = 2 a (W^2 - u C) / (W^2 alpha^2 beta^2 M),
+/// ```
+///
+/// so one division serves all three and no `1/rho` appears. `W^2 - u c_1^2`
+/// is taken in the cancellation-free form
+/// `(beta - alpha)^2 (beta^2 + 4 alpha beta + alpha^2) / 8`; the rest of
+/// `u C` removes at most a factor `ln(4/kc)/2` (15 at `WIRE_REL`) of
+/// accuracy. All lanes take the same number of AGM steps (the most any lane
+/// needs: 2 for `kc` near 0.8, 4 at `kc = 0.1`, 7 at `WIRE_REL`).
+#[inline(always)]
+#[allow(clippy::needless_range_loop, reason = "lane loops vectorize")]
+pub(crate) fn loop_lanes<const N: usize>(p: &[[f64; 3]; N], a: f64) -> ([[f64; 3]; N], [bool; N]) {
+    let lim2 = (WIRE_REL * a) * (WIRE_REL * a);
+    let a2 = a * a;
+    let x: [f64; N] = core::array::from_fn(|i| p[i][0]);
+    let y: [f64; N] = core::array::from_fn(|i| p[i][1]);
+    let z: [f64; N] = core::array::from_fn(|i| p[i][2]);
+    let mut s = [0.0; N];
+    let mut z2 = [0.0; N];
+    let mut u = [0.0; N];
+    let mut series = [false; N];
+    for i in 0..N {
+        s[i] = x[i] * x[i] + y[i] * y[i];
+        z2[i] = z[i] * z[i];
+        u[i] = s[i] + z2[i] + a2;
+        // tau = 4 a^2 s / u^2 < SERIES_TAU_MAX, without the division
+        series[i] = 4.0 * a2 * s[i] < SERIES_TAU_MAX * u[i] * u[i];
+    }
+    // per lane: z H and the axial component
+    let mut zh = [0.0; N];
+    let mut bz = [0.0; N];
+    let mut ok = [true; N];
+    if series.iter().any(|&b| b) {
+        for i in 0..N {
+            let ru = 1.0 / u[i];
+            let tau = s[i] * ru * ru * (4.0 * a2);
+            let p0 = horner(&COEFFS.0, tau);
+            let p1 = horner(&COEFFS.1, tau);
+            let u_m32 = ru * ru.sqrt();
+            let h = u_m32 * ru * p1 * (2.0 * a);
+            zh[i] = z[i] * h;
+            bz[i] = u_m32 * p0 * a - s[i] * h;
+        }
+    }
+    if !series.iter().all(|&b| b) {
+        let mut rho = [0.0; N];
+        let mut dr = [0.0; N];
+        let mut alpha2 = [0.0; N];
+        let mut beta2 = [0.0; N];
+        for i in 0..N {
+            rho[i] = s[i].sqrt();
+            dr[i] = a - rho[i];
+            alpha2[i] = dr[i] * dr[i] + z2[i];
+            let rp = rho[i] + a;
+            beta2[i] = rp * rp + z2[i];
+            ok[i] = series[i] || alpha2[i] > lim2;
+            // lanes that take the series, lie on the wire or are not finite
+            // run the AGM on (1, 1), which stops at once
+            let ell = !series[i] && alpha2[i] > lim2 && beta2[i] < f64::INFINITY;
+            alpha2[i] = if ell { alpha2[i] } else { 1.0 };
+            beta2[i] = if ell { beta2[i] } else { 1.0 };
+        }
+        let mut first = [0.0; N];
+        let mut c1sq = [0.0; N];
+        let mut am = [0.0; N];
+        let mut bm = [0.0; N];
+        for i in 0..N {
+            let alpha = alpha2[i].sqrt();
+            let beta = beta2[i].sqrt();
+            let d = beta - alpha;
+            first[i] = d * d * (beta2[i] + 4.0 * alpha * beta + alpha2[i]) * 0.125;
+            c1sq[i] = 0.25 * d * d;
+            am[i] = 0.5 * (beta + alpha);
+            bm[i] = (alpha * beta).sqrt();
+        }
+        let mut tail = [0.0; N]; // sum_{n>=2} 2^(n-1) c_n^2
+        let mut weight = 1.0;
+        for _ in 0..AGM_MAX_STEPS {
+            weight *= 2.0;
+            let mut done = true;
+            for i in 0..N {
+                let c = 0.5 * (am[i] - bm[i]);
+                tail[i] += weight * c * c;
+                let an = 0.5 * (am[i] + bm[i]);
+                done &= c <= AGM_TOL * an;
+                bm[i] = (am[i] * bm[i]).sqrt();
+                am[i] = an;
+            }
+            if done {
+                break;
+            }
+        }
+        weight *= 2.0;
+        for i in 0..N {
+            let c = 0.5 * (am[i] - bm[i]);
+            let tail = tail[i] + weight * c * c;
+            let an = 0.5 * (am[i] + bm[i]);
+            // 1/M = an / (an^2 - c^2/4)
+            let w = 2.0 * a * rho[i];
+            let r = an / (w * w * alpha2[i] * beta2[i] * (an * an - 0.25 * c * c));
+            let nr = (first[i] - 0.5 * (alpha2[i] + beta2[i]) * tail) * r;
+            let j01 = (w + c1sq[i] + tail) * w * alpha2[i] * r;
+            let zh_e = z[i] * nr * (2.0 * a);
+            let bz_e = j01 * a + dr[i] * (nr * w);
+            zh[i] = if series[i] { zh[i] } else { zh_e };
+            bz[i] = if series[i] { bz[i] } else { bz_e };
+        }
+    }
+    let b = core::array::from_fn(|i| [zh[i] * x[i], zh[i] * y[i], bz[i]]);
+    (b, ok)
+}
+
+/// One point of [`loop_lanes`]: the f64 counterpart of [`loop_kernel`].
+#[inline(always)]
+/// True when the f64 kernel [`loop_kernel_f64`] covers loops of radius `a` (its one
+/// division uses a product of lengths that must neither overflow nor underflow).
+pub(crate) fn fast_radius(a: f64) -> bool {
+    (FAST_RADIUS_MIN..=FAST_RADIUS_MAX).contains(&a)
+}
+
+pub(crate) fn loop_kernel_f64(x: f64, y: f64, z: f64, a: f64) -> Kernel<f64> {
+    let (b, ok) = loop_lanes(&[[x, y, z]], a);
+    if ok[0] {
+        Kernel::Field(b[0])
+    } else {
+        let rho = (x * x + y * y).sqrt();
+        let dr = a - rho;
+        Kernel::OnWire((dr * dr + z * z).sqrt())
+    }
 }
 
 /// Result of the kernel: B per unit `mu0 I a / 2`, or the distance to the wire
@@ -213,6 +387,13 @@ impl CircularLoop {
         self.radius
     }
 
+    /// Whether the radius lies in the range of the f64 kernel, whose single
+    /// division takes a product of ten lengths (outside, the generic kernel
+    /// serves [`Self::field`] too).
+    fn fast_kernel(&self) -> bool {
+        fast_radius(self.radius)
+    }
+
     fn owner(&self) -> String {
         format!("circular loop of radius {} m", self.radius)
     }
@@ -246,7 +427,13 @@ impl CircularLoop {
     pub fn field(&self, point: [f64; 3], current: f64) -> Result<[f64; 3], LevitationError> {
         self.check(point, current)?;
         let scale = MU_0 * current * self.radius * 0.5;
-        match loop_kernel(point[0], point[1], point[2], self.radius) {
+        let [x, y, z] = point;
+        let kernel = if self.fast_kernel() {
+            loop_kernel_f64(x, y, z, self.radius)
+        } else {
+            loop_kernel(x, y, z, self.radius)
+        };
+        match kernel {
             Kernel::Field(b) => Ok([b[0] * scale, b[1] * scale, b[2] * scale]),
             Kernel::OnWire(d) => Err(self.on_wire(point, d)),
         }
@@ -255,7 +442,8 @@ impl CircularLoop {
     /// B at many points, written into `out` (same length as `points`).
     /// O(points); fails if any point is on the wire. Above
     /// [`crate::PARALLEL_MIN_POINTS`] points the work is split over the rayon
-    /// thread pool (chunks of 1024 points).
+    /// thread pool (chunks of 1024 points). The points are evaluated in
+    /// blocks of eight by the vectorized f64 kernel.
     pub fn field_at_points(
         &self,
         points: &[[f64; 3]],
@@ -270,7 +458,41 @@ impl CircularLoop {
                 valid: "the output slice must have one entry per point",
             });
         }
-        crate::par::for_each_point(points, out, |p| self.field(p, current))
+        if !(current.is_finite() && self.fast_kernel()) {
+            // the per-point path (generic kernel for extreme radii) reports the
+            // error of the first point
+            return crate::par::for_each_point(points, out, |p| self.field(p, current));
+        }
+        let scale = MU_0 * current * self.radius * 0.5;
+        crate::par::for_each_chunk(points, out, |ps, os| {
+            let mut blocks = ps.chunks_exact(LANES);
+            let mut outs = os.chunks_exact_mut(LANES);
+            for (pb, ob) in (&mut blocks).zip(&mut outs) {
+                let fast = <&[[f64; 3]; LANES]>::try_from(pb).ok().and_then(|pb| {
+                    let (b, ok) = loop_lanes(pb, self.radius);
+                    let finite = pb.iter().flatten().all(|c| c.is_finite());
+                    (finite && ok.iter().all(|&k| k)).then_some(b)
+                });
+                match fast {
+                    Some(b) => {
+                        for (o, bi) in ob.iter_mut().zip(&b) {
+                            *o = [bi[0] * scale, bi[1] * scale, bi[2] * scale];
+                        }
+                    }
+                    // a point of this block is on the wire or not finite:
+                    // the single-point path names the first one
+                    None => {
+                        for (o, p) in ob.iter_mut().zip(pb) {
+                            *o = self.field(*p, current)?;
+                        }
+                    }
+                }
+            }
+            for (o, p) in outs.into_remainder().iter_mut().zip(blocks.remainder()) {
+                *o = self.field(*p, current)?;
+            }
+            Ok(())
+        })
     }
 
     /// B, `[dB]` and the second-order gradients at `point` for `current`,

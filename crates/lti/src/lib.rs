@@ -11,7 +11,8 @@
 //!   hold), [`difference_equation`] (spec 7.18), [`balance`] (Parlett-Reinsch),
 //!   [`eigen`] (eigenvalues and the EIGS table of spec Table 8.3), [`freqresp`]
 //!   (Hessenberg and modal methods) and [`bode`], [`zeros`], [`margins`] (gain/phase margins,
-//!   sensitivity), [`time_response`] (step, impulse, sampled input), [`lqr`].
+//!   sensitivity), [`time_response`] (step, impulse, sampled input), [`lqr`] (continuous
+//!   and discrete Riccati equations).
 //!
 //! It depends on no other ambkit crate and never does I/O or printing.
 //!

@@ -25,6 +25,10 @@
 //!
 //! Cost: O(n^3) per iteration, typically 10-20 sign iterations on the 2n x 2n
 //! Hamiltonian and two or three refinement steps.
+//!
+//! The discrete-time counterpart, [`dare`] / [`dlqr`], solves
+//! `X = A^T X A - (A^T X B + N) (R + B^T X B)^-1 (B^T X A + N^T) + Q` by the
+//! structured doubling algorithm (see [`dare_with_stats`]).
 
 use faer::Mat;
 use faer::Side;
@@ -410,6 +414,228 @@ fn frobenius(m: &Mat<f64>) -> f64 {
 
 fn max_abs(m: &Mat<f64>) -> f64 {
     crate::linalg::max_abs(m)
+}
+
+/// A discrete-time linear-quadratic regulator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiscreteLqr {
+    /// State-feedback gain `K` (m x n) of the law `u[k] = -K x[k]`.
+    pub gain: Mat<f64>,
+    /// Stabilizing solution `X` of the discrete Riccati equation (n x n, symmetric PSD).
+    pub riccati: Mat<f64>,
+    /// Eigenvalues of `A - B K` (all strictly inside the unit circle).
+    pub closed_loop_eigenvalues: Vec<Complex64>,
+    /// Relative residual of the discrete Riccati equation, see [`dare`].
+    pub residual: f64,
+    /// Doubling steps taken by the structured doubling algorithm.
+    pub iterations: usize,
+}
+
+/// Largest accepted relative residual of [`dare`]: the solution is refused
+/// (an error, not a silent result) above it.
+pub const DARE_MAX_RESIDUAL: f64 = 1e-8;
+
+/// The stabilizing solution `X` of the discrete algebraic Riccati equation
+///
+/// ```text
+/// X = A^T X A - (A^T X B + N) (R + B^T X B)^-1 (B^T X A + N^T) + Q
+/// ```
+///
+/// for `x[k+1] = A x[k] + B u[k]` and the cost
+/// `sum x^T Q x + u^T R u + 2 x^T N u`. See [`dare_with_stats`] for the method
+/// and errors; this returns `X` only.
+pub fn dare(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+    n: Option<&Mat<f64>>,
+) -> Result<Mat<f64>> {
+    dare_with_stats(a, b, q, r, n).map(|(x, _, _)| x)
+}
+
+/// [`dare`] with the relative residual and the number of doubling steps.
+///
+/// Method: the cross term is removed (`A~ = A - B R^-1 N^T`,
+/// `Q~ = Q - N R^-1 N^T`), then the structured doubling algorithm (Chu, Fan and
+/// Lin) with `G = B R^-1 B^T`:
+///
+/// ```text
+/// W_k     = I + G_k H_k
+/// A_k+1   = A_k W_k^-1 A_k
+/// G_k+1   = G_k + A_k W_k^-1 G_k A_k^T
+/// H_k+1   = H_k + A_k^T H_k W_k^-1 A_k        (H_0 = Q~, G_0 = G, A_0 = A~)
+/// ```
+///
+/// `H_k` converges quadratically to `X` (the error falls like
+/// `rho(A - B K)^(2^k)`); no inverse of `A` is needed, so singular `A`
+/// (delays, deadbeat designs) is fine. The result is accepted when the relative
+/// residual `||Res(X)||_F / (||Q~||_F + ||X||_F + ||A~^T X A~||_F)` is at most
+/// [`DARE_MAX_RESIDUAL`] and `A - B K` has every eigenvalue strictly inside the
+/// unit circle.
+///
+/// Errors: [`LtiError::Dimension`] / [`LtiError::NonFinite`] for malformed
+/// matrices; [`LtiError::Invalid`] when `Q` or `R` is not symmetric, `R` is not
+/// positive definite, `Q~` is not positive semidefinite, the residual is too
+/// large or the loop is not stabilized ((A, B) not stabilizable, or (Q, A) with
+/// an unobservable mode on the unit circle); [`LtiError::Singular`] when `W_k`
+/// is singular; [`LtiError::NoConvergence`] after 100 doubling steps.
+///
+/// Cost: O(n^3) per doubling step, typically 5-30 steps.
+pub fn dare_with_stats(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+    n: Option<&Mat<f64>>,
+) -> Result<(Mat<f64>, f64, usize)> {
+    let problem = Reduced::new(a, b, q, r, n)?;
+    let nx = a.nrows();
+    if nx == 0 {
+        return Ok((Mat::zeros(0, 0), 0.0, 0));
+    }
+    let (mut ak, mut gk, mut hk) = (problem.at.clone(), problem.g.clone(), problem.qt.clone());
+    let eye = identity_mat(nx);
+    let max_iterations = 100;
+    let mut iterations = 0;
+    loop {
+        if iterations == max_iterations {
+            return Err(LtiError::NoConvergence {
+                algorithm: "structured doubling algorithm (discrete Riccati equation)",
+                iterations,
+            });
+        }
+        iterations += 1;
+        let w = &eye + &gk * &hk;
+        let lu = PartialPivLu::new(w.as_ref());
+        let pivots: Vec<f64> = (0..nx).map(|i| lu.U()[(i, i)].abs()).collect();
+        let (lo, hi) = pivots
+            .iter()
+            .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        if !(hi > 0.0 && lo / hi > (nx as f64) * f64::EPSILON) {
+            return Err(LtiError::Singular {
+                what: "doubling matrix I + G H of the discrete Riccati iteration".into(),
+                rcond: if hi > 0.0 { lo / hi } else { 0.0 },
+            });
+        }
+        let w_a = lu.solve(&ak);
+        let w_g = lu.solve(&gk);
+        let h_next = symmetrized(&(&hk + ak.transpose() * &hk * &w_a));
+        let g_next = symmetrized(&(&gk + &ak * &w_g * ak.transpose()));
+        let a_next = &ak * &w_a;
+        let change = frobenius(&(&h_next - &hk));
+        let size = frobenius(&h_next);
+        check_finite("discrete Riccati iterate H", &h_next)?;
+        (ak, gk, hk) = (a_next, g_next, h_next);
+        if change <= 1e2 * f64::EPSILON * size.max(f64::MIN_POSITIVE) || size == 0.0 {
+            break;
+        }
+    }
+    let x = hk;
+    let residual = problem.discrete_residual(&x);
+    if residual.is_nan() || residual > DARE_MAX_RESIDUAL {
+        return Err(LtiError::Invalid(format!(
+            "the discrete Riccati solution has the relative residual {residual:e}, more than the \
+             accepted {DARE_MAX_RESIDUAL:e}: (A, B) is not stabilizable or (Q, A) has an \
+             unobservable mode on the unit circle, or the problem is too badly scaled"
+        )));
+    }
+    Ok((x, residual, iterations))
+}
+
+/// The discrete LQR of `sys` (a discrete-time system; its `A` and `B`) for the
+/// weights `Q`, `R` and optional cross weight `N`. See [`dlqr`].
+///
+/// Errors on a continuous-time system.
+pub fn dlqr_system(
+    sys: &StateSpace,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+    n: Option<&Mat<f64>>,
+) -> Result<DiscreteLqr> {
+    if !matches!(sys.timebase(), Timebase::Discrete { .. }) {
+        return Err(LtiError::Invalid(format!(
+            "dlqr solves the discrete-time Riccati equation; the system is {}",
+            sys.timebase()
+        )));
+    }
+    dlqr(sys.a(), sys.b(), q, r, n)
+}
+
+/// The discrete LQR gain `K = (R + B^T X B)^-1 (B^T X A + N^T)` of
+/// `x[k+1] = A x[k] + B u[k]` with `u[k] = -K x[k]`, minimizing
+/// `sum x^T Q x + u^T R u + 2 x^T N u`, with `X` from [`dare`].
+///
+/// Errors: those of [`dare_with_stats`], and [`LtiError::Invalid`] when a
+/// closed-loop eigenvalue is not strictly inside the unit circle.
+///
+/// Cost: O(n^3) per doubling step plus one n x n eigenvalue problem.
+pub fn dlqr(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+    n: Option<&Mat<f64>>,
+) -> Result<DiscreteLqr> {
+    let (x, residual, iterations) = dare_with_stats(a, b, q, r, n)?;
+    let bx = b.transpose() * &x;
+    let s = symmetrized(&(r + &bx * b));
+    let mut rhs = &bx * a;
+    if let Some(n) = n {
+        rhs += n.transpose();
+    }
+    let gain = Llt::new(s.as_ref(), Side::Lower)
+        .map_err(|_| {
+            LtiError::Invalid(
+                "R + B^T X B is not positive definite; the discrete Riccati solution is not \
+                 positive semidefinite"
+                    .into(),
+            )
+        })?
+        .solve(&rhs);
+    let closed_loop_eigenvalues = crate::eigen::eigenvalues(&(a - b * &gain))?;
+    if let Some(bad) = closed_loop_eigenvalues
+        .iter()
+        .find(|l| l.norm().is_nan() || l.norm() >= 1.0)
+    {
+        return Err(LtiError::Invalid(format!(
+            "the discrete Riccati solution does not stabilize the loop (closed-loop eigenvalue \
+             {bad}, modulus {}): (A, B) is not stabilizable, or (Q, A) has an unobservable mode \
+             on the unit circle",
+            bad.norm()
+        )));
+    }
+    Ok(DiscreteLqr {
+        gain,
+        riccati: x,
+        closed_loop_eigenvalues,
+        residual,
+        iterations,
+    })
+}
+
+impl Reduced {
+    /// Relative residual of `X = A~^T X A~ - A~^T X B (R + B^T X B)^-1 B^T X A~ + Q~`,
+    /// written with `G = B R^-1 B^T` as `A~^T X (I + G X)^-1 A~ + Q~ - X`.
+    fn discrete_residual(&self, x: &Mat<f64>) -> f64 {
+        let nx = x.nrows();
+        let w = identity_mat(nx) + &self.g * x;
+        let lu = PartialPivLu::new(w.as_ref());
+        let axa = self.at.transpose() * x * &self.at;
+        let res = self.at.transpose() * x * lu.solve(&self.at) + &self.qt - x;
+        let scale = frobenius(&self.qt) + frobenius(x) + frobenius(&axa);
+        if scale > 0.0 {
+            frobenius(&res) / scale
+        } else {
+            frobenius(&res)
+        }
+    }
+}
+
+fn identity_mat(n: usize) -> Mat<f64> {
+    Mat::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 })
 }
 
 #[cfg(test)]

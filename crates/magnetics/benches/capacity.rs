@@ -1,6 +1,8 @@
 //! Polar load capacity (spec 2.12): 360 directions of a 16-pole stator with its
-//! current selection law (bias fixed), and 36 directions of the eight-pole limiting
-//! capacity (exhaustive enumeration of 6305 faces).
+//! current selection law (bias fixed: two free flux directions, pruned face
+//! enumeration), 360 directions of the 12- and 16-pole limiting capacity (separable
+//! dual), and 36 directions of the eight-pole limiting capacity (separable dual; the
+//! exhaustive enumeration of its 6305 faces is the reference, `CapacityMethod::Enumeration`).
 #![allow(missing_docs, clippy::unwrap_used, reason = "benchmark")]
 
 use ambkit_magnetics::capacity::{CapacityMode, CapacityOptions, CapacityProblem};
@@ -42,8 +44,25 @@ fn bench(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    let (net8, _) = stator(8);
     let lim = CapacityOptions::new(CapacityMode::Limiting, 1.2);
+    g.bench_function("polar_360_16_pole_limiting", |b| {
+        b.iter(|| {
+            CapacityProblem::new(&net16, None, &lim)
+                .unwrap()
+                .polar(360)
+                .unwrap()
+        })
+    });
+    let (net12, _) = stator(12);
+    g.bench_function("polar_360_12_pole_limiting", |b| {
+        b.iter(|| {
+            CapacityProblem::new(&net12, None, &lim)
+                .unwrap()
+                .polar(360)
+                .unwrap()
+        })
+    });
+    let (net8, _) = stator(8);
     g.bench_function("polar_36_8_pole_limiting", |b| {
         b.iter(|| {
             CapacityProblem::new(&net8, None, &lim)

@@ -331,3 +331,331 @@ fn sec_2_12_current_law_with_fixed_bias_is_certified() {
         assert!((sat - BSAT).abs() < 1e-9, "some element saturates: {sat}");
     }
 }
+
+/// A random stator for the cross-check: `n` poles at jittered angles with random areas,
+/// one coil each, one stator node.
+fn random_stator(n: usize, seed: u64) -> (MagneticNetwork, Vec<f64>) {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let step = 2.0 * std::f64::consts::PI / n as f64;
+    let angles: Vec<f64> = (0..n)
+        .map(|k| step * (k as f64 + rng.random_range(-0.3..0.3)))
+        .collect();
+    let mut net = MagneticNetwork::new();
+    let rotor = net.add_node("rotor");
+    let st = net.add_node("stator");
+    for (k, &t) in angles.iter().enumerate() {
+        let gap = AirGap {
+            area: AREA * rng.random_range(0.5..1.5),
+            length: 5e-4 * rng.random_range(0.8..1.25),
+            normal: [t.cos(), t.sin(), 0.0],
+            lever: [0.0; 3],
+        };
+        let b = net
+            .add_air_gap(format!("gap {}", k + 1), st, rotor, gap)
+            .unwrap();
+        net.add_coil(format!("coil {}", k + 1), 100.0, &[(b, 1.0)])
+            .unwrap();
+    }
+    (net, angles)
+}
+
+/// Feasibility of a returned pattern: box `|B| <= B_sat (1 + 1e-9)`, force aligned with
+/// the direction to `1e-5` unit (net of the external load; the solvers accept a
+/// perpendicular residual up to `1e-6` of `n` times the largest branch weight), and the
+/// capacity equal to the force along the direction.
+fn assert_feasible(
+    d: &ambkit_magnetics::capacity::DirectionCapacity,
+    theta: f64,
+) -> Result<(), TestCaseError> {
+    prop_assert!(
+        d.flux_density
+            .iter()
+            .all(|b| b.abs() <= BSAT * (1.0 + 1e-9)),
+        "box violated: {:?}",
+        d.flux_density
+    );
+    let (fx, fy) = (d.force[0], d.force[1]);
+    prop_assert!(
+        (fy * theta.cos() - fx * theta.sin()).abs() <= 1e-5 * unit(),
+        "perpendicular force {} at {theta}",
+        fy * theta.cos() - fx * theta.sin()
+    );
+    prop_assert!((fx * theta.cos() + fy * theta.sin() - d.capacity).abs() <= 1e-6 * unit());
+    prop_assert!(d.bound >= d.capacity - 1e-9 * unit());
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+    /// Acceptance (spec 2.12, 2.12.1): on random stators of 3 to 8 poles (random pole
+    /// angles, areas and gaps; limiting mode with free or horseshoe-paired coils, or a
+    /// current law with or without a fixed control; optional external load), the default
+    /// method agrees with the exhaustive enumeration to 1e-6 unit in every direction
+    /// (40 stators × 25 directions = 1000 directions), the fast-only method never exceeds
+    /// it and equals it wherever it claims optimality, and every returned pattern is
+    /// feasible ([`assert_feasible`]; flux conservation `|Σ A_i B_i| <= 1e-9 A_g T` in
+    /// limiting mode, where
+    /// the pattern is the gap flux densities of one stator node).
+    #[test]
+    fn sec_2_12_1_default_method_agrees_with_enumeration_on_random_stators(
+        n in 3usize..=8,
+        seed in 0u64..1_000_000,
+        kind in 0usize..4,
+        load in prop::option::of((-0.3f64..0.3, -0.3f64..0.3)),
+        fixed in prop::option::of(-1.0f64..1.0),
+        directions in prop::collection::vec(0.0f64..360.0, 25),
+    ) {
+        use ambkit_magnetics::CurrentSelection;
+        use ambkit_magnetics::capacity::{CapacityMethod, DirectionCapacity};
+        use rand::{Rng, SeedableRng};
+        let (net, angles) = random_stator(n, seed);
+        let limiting_mode = kind < 2;
+        // Free-coil limiting stators of 7 and 8 poles (2059 and 6305 faces per direction
+        // for the reference) are cross-checked in the deterministic test below.
+        prop_assume!(!(limiting_mode && n >= 7 && (kind == 0 || n % 2 == 1)));
+        let mut opts = CapacityOptions::new(
+            if limiting_mode { CapacityMode::Limiting } else { CapacityMode::CurrentLaw },
+            BSAT,
+        );
+        if kind == 1 && n % 2 == 0 {
+            opts.coil_coupling = Some(horseshoe_pairs(n).unwrap());
+        }
+        if let Some((wx, wy)) = load {
+            opts.external_load = [wx * unit(), wy * unit()];
+        }
+        let selection = if limiting_mode {
+            None
+        } else if kind == 2 && n % 2 == 0 {
+            Some(CurrentSelection::heteropolar(&angles).unwrap())
+        } else {
+            let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x5eed);
+            let rows: Vec<Vec<f64>> = (0..n)
+                .map(|_| (0..3).map(|_| rng.random_range(-1.0..1.0)).collect())
+                .collect();
+            Some(CurrentSelection::from_rows(&rows, &["a", "b", "c"]).unwrap())
+        };
+        if let (Some(v), false) = (fixed, limiting_mode) {
+            opts.fixed_controls.push((2, v));
+        }
+        let sel = selection.as_ref();
+        let default = CapacityProblem::new(&net, sel, &opts).unwrap();
+        opts.method = CapacityMethod::Fast;
+        // The fast-only method declines networks with more than two equalities among
+        // their flux blocks (current laws with three free controls): then only Auto runs.
+        let fast = CapacityProblem::new(&net, sel, &opts).ok();
+        opts.method = CapacityMethod::Enumeration;
+        let reference = CapacityProblem::new(&net, sel, &opts).unwrap();
+        // Area-weighted flux conservation of the gap fluxes (limiting mode, one node).
+        let areas: Vec<f64> = net
+            .branches()
+            .iter()
+            .filter_map(|b| match &b.kind {
+                ambkit_magnetics::BranchKind::AirGap(g) => Some(g.area),
+                _ => None,
+            })
+            .collect();
+        let conserved = |d: &DirectionCapacity| {
+            let flux: f64 = d.flux_density.iter().zip(&areas).map(|(b, a)| b * a).sum();
+            flux.abs() <= 1e-9 * AREA
+        };
+        for deg in directions {
+            let theta = deg.to_radians();
+            let r = reference.direction(theta);
+            let a = default.direction(theta);
+            let f = fast.as_ref().map(|p| p.direction(theta));
+            match (&r, &a) {
+                (Ok(r), Ok(a)) => {
+                    prop_assert!(
+                        (a.capacity - r.capacity).abs() <= 1e-6 * unit(),
+                        "{deg} deg: default {} vs enumeration {} ({:?})",
+                        a.capacity / unit(), r.capacity / unit(), a.certificate
+                    );
+                    assert_feasible(a, theta)?;
+                    assert_feasible(r, theta)?;
+                    prop_assert_ne!(a.certificate, Certificate::Unproven);
+                    if limiting_mode {
+                        prop_assert!(conserved(a) && conserved(r), "flux conservation");
+                    }
+                }
+                (Err(_), Err(_)) => {}
+                _ => prop_assert!(false, "{deg} deg: default {a:?} vs enumeration {r:?}"),
+            }
+            if let (Some(Ok(f)), Ok(r)) = (&f, &r) {
+                assert_feasible(f, theta)?;
+                if limiting_mode {
+                    prop_assert!(conserved(f), "flux conservation (fast)");
+                }
+                prop_assert!(f.capacity <= r.capacity + 1e-6 * unit());
+                if f.certificate != Certificate::Unproven {
+                    prop_assert!((f.capacity - r.capacity).abs() <= 1e-6 * unit());
+                }
+            }
+        }
+    }
+}
+
+/// Spec 2.12.1 extended to 12 and 16 poles (free coils, the text's 8-pole construction:
+/// alternating saturation on the load side, an opposite pole pair trimming flux
+/// conservation and the force direction). For `n = 4m` equal poles at `2πk/n` the
+/// separable dual at `λ = tan Φ`, `μ = 0` (Φ the angle from the load line to the nearest
+/// pole, `|Φ| <= π/n`) is `Σ_k max(0, d_k)` with
+/// `d_k = ½ (cos(θ_k − φ) − tan Φ sin(θ_k − φ)) = ½ cos(θ_k − θ_near) / cos Φ`, i.e.
+/// `f̄(Φ) <= α(n) / cos Φ` with `α(n) = ½ Σ_{|θ_k| < 90°} cos θ_k` (1.207 for 8 poles as
+/// in the text, 1.866 for 12, 2.514 for 16). The bound is computed here from the dual
+/// formula, independently of the solver; the solver's pattern is feasible (checked), so
+/// equality to 1e-6 unit proves both optimal. Every one of 360 directions must also carry
+/// the solver's own DualTight certificate.
+#[test]
+fn sec_2_12_1_twelve_and_sixteen_pole_limiting_capacity() {
+    for n in [12usize, 16] {
+        let angles = symmetric(n, 0.0);
+        let p = limiting(&stator(&angles, n));
+        let alpha: f64 = 0.5
+            * angles
+                .iter()
+                .map(|t| t.cos())
+                .filter(|c| *c > 1e-12)
+                .sum::<f64>();
+        let spacing = 2.0 * std::f64::consts::PI / n as f64;
+        let poly = p.polar(360).unwrap();
+        assert_eq!(poly.unproven, 0, "n = {n}");
+        assert!((poly.alpha.unwrap() - alpha).abs() < 1e-6, "n = {n}: α");
+        for d in &poly.directions {
+            let phi_dir = d.direction;
+            let near = (phi_dir / spacing).round() * spacing;
+            let phi = phi_dir - near;
+            let lam = phi.tan();
+            let dual: f64 = angles
+                .iter()
+                .map(|&t| 0.5 * ((t - phi_dir).cos() - lam * (t - phi_dir).sin()))
+                .filter(|dk| *dk > 0.0)
+                .sum();
+            assert!(
+                (dual - alpha / phi.cos()).abs() < 1e-9,
+                "closed form of the dual"
+            );
+            let c = d.capacity / unit();
+            assert!(
+                (c - dual).abs() < 1e-6,
+                "n = {n}, {:.1} deg: capacity {c} vs dual bound {dual}",
+                phi_dir.to_degrees()
+            );
+            assert_eq!(d.certificate, Certificate::DualTight);
+            assert!(
+                d.flux_density
+                    .iter()
+                    .all(|b| b.abs() <= BSAT * (1.0 + 1e-9))
+            );
+            assert!(
+                d.flux_density.iter().sum::<f64>().abs() < 1e-9,
+                "flux conservation"
+            );
+            let perp = d.force[1] * phi_dir.cos() - d.force[0] * phi_dir.sin();
+            assert!(perp.abs() < 1e-6 * unit());
+        }
+    }
+    // The text's worked example rests on α(12) = 1.866 (f_c = 0.364 at f_i = 0.75 with
+    // the pole-face area A_g = d_j ℓ_j sin(π f_i / n)).
+    let p = limiting(&stator(&symmetric(12, 0.0), 12));
+    let a12 = p.polar(48).unwrap().alpha.unwrap();
+    assert!((a12 - 1.866).abs() < 5e-4, "{a12}");
+    assert!((a12 * (std::f64::consts::PI * 0.75 / 12.0).sin() - 0.364).abs() < 5e-4);
+}
+
+/// Spec 2.12.1, horseshoe pairing (reverse-series pairs on a one-piece stator) for 12 and
+/// 16 poles. Pair `m` has `b_2m = −b_2m+1 = β_m` and acts as one pole of weight
+/// `cos(π/n)` at the pair centre `ψ_m`, so the capacity is the linear programme
+/// `max Σ c_m x_m` subject to `Σ s_m x_m = 0`, `0 <= x_m = β_m² <= 1` (`c_m`, `s_m` the
+/// pair weight times the cosine and sine of `ψ_m − φ`). By LP duality it equals
+/// `min_λ Σ_m max(0, c_m − λ s_m)`, attained at a breakpoint `λ = c_m / s_m`; the test
+/// evaluates that independently of the solver (tolerance 1e-6 unit) and requires the
+/// DualTight certificate in every direction (72 directions per stator).
+#[test]
+fn sec_2_12_1_horseshoe_twelve_and_sixteen_pole() {
+    for n in [12usize, 16] {
+        let angles = symmetric(n, 0.0);
+        let net = stator(&angles, n);
+        let mut opts = CapacityOptions::new(CapacityMode::Limiting, BSAT);
+        opts.coil_coupling = Some(horseshoe_pairs(n).unwrap());
+        let p = CapacityProblem::new(&net, None, &opts).unwrap();
+        let weight = (std::f64::consts::PI / n as f64).cos();
+        let centres: Vec<f64> = (0..n / 2)
+            .map(|m| 0.5 * (angles[2 * m] + angles[2 * m + 1]))
+            .collect();
+        let poly = p.polar(72).unwrap();
+        assert_eq!(poly.unproven, 0);
+        for d in &poly.directions {
+            let phi = d.direction;
+            let cs: Vec<(f64, f64)> = centres
+                .iter()
+                .map(|&psi| (weight * (psi - phi).cos(), weight * (psi - phi).sin()))
+                .collect();
+            let lp = |lam: f64| -> f64 { cs.iter().map(|(c, s)| (c - lam * s).max(0.0)).sum() };
+            let expected = cs
+                .iter()
+                .filter(|(_, s)| s.abs() > 1e-12)
+                .map(|(c, s)| lp(c / s))
+                .fold(lp(0.0), f64::min);
+            let c = d.capacity / unit();
+            assert!(
+                (c - expected).abs() < 1e-6,
+                "n = {n}, {:.1} deg: {c} vs LP {expected}",
+                phi.to_degrees()
+            );
+            assert_eq!(d.certificate, Certificate::DualTight);
+            for m in 0..n / 2 {
+                let (a, b) = (d.flux_density[2 * m], d.flux_density[2 * m + 1]);
+                assert!((a + b).abs() < 1e-9, "pair {m} carries opposite densities");
+            }
+        }
+    }
+}
+
+/// The acceptance cross-check for the free-coil limiting stators the property test leaves
+/// out for run time: random 7- and 8-pole stators (with and without an external load), 8
+/// and 4 directions, the default method against the exhaustive enumeration to 1e-6 unit,
+/// with feasibility and flux conservation to 1e-9 A_g T of every pattern.
+#[test]
+fn sec_2_12_1_default_method_agrees_with_enumeration_seven_and_eight_poles() {
+    use ambkit_magnetics::capacity::CapacityMethod;
+    for (n, seed, dirs, load) in [(7usize, 11u64, 8usize, false), (8, 12, 4, true)] {
+        let (net, _) = random_stator(n, seed);
+        let mut opts = CapacityOptions::new(CapacityMode::Limiting, BSAT);
+        if load {
+            opts.external_load = [0.1 * unit(), -0.2 * unit()];
+        }
+        let default = CapacityProblem::new(&net, None, &opts).unwrap();
+        opts.method = CapacityMethod::Enumeration;
+        let reference = CapacityProblem::new(&net, None, &opts).unwrap();
+        let areas: Vec<f64> = net
+            .branches()
+            .iter()
+            .filter_map(|b| match &b.kind {
+                ambkit_magnetics::BranchKind::AirGap(g) => Some(g.area),
+                _ => None,
+            })
+            .collect();
+        for k in 0..dirs {
+            let theta = 2.0 * std::f64::consts::PI * (k as f64 + 0.3) / dirs as f64;
+            let a = default.direction(theta).unwrap();
+            let r = reference.direction(theta).unwrap();
+            assert!(
+                (a.capacity - r.capacity).abs() <= 1e-6 * unit(),
+                "n = {n}, {theta}: {} vs {}",
+                a.capacity / unit(),
+                r.capacity / unit()
+            );
+            assert_ne!(a.certificate, Certificate::Unproven);
+            assert!(
+                a.flux_density
+                    .iter()
+                    .all(|b| b.abs() <= BSAT * (1.0 + 1e-9))
+            );
+            let perp = a.force[1] * theta.cos() - a.force[0] * theta.sin();
+            assert!(perp.abs() <= 1e-5 * unit());
+            let flux: f64 = a.flux_density.iter().zip(&areas).map(|(b, a)| b * a).sum();
+            assert!(flux.abs() <= 1e-9 * AREA);
+        }
+    }
+}

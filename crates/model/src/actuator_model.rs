@@ -194,12 +194,7 @@ pub struct ActuatorModel {
 impl ActuatorModel {
     /// `model.name` if given, otherwise the file name without directory and extension.
     pub fn display_name(&self) -> String {
-        match &self.info.name {
-            Some(n) => n.clone(),
-            None => Path::new(&self.file)
-                .file_stem()
-                .map_or_else(|| self.file.clone(), |s| s.to_string_lossy().into_owned()),
-        }
+        self.info.display_name(&self.file)
     }
 
     /// Names of the reported force components (`"fx"`, `"fy"`, ...).

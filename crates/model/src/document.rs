@@ -390,6 +390,28 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 }
 
+/// A `MissingKey` issue at `t`'s header for `key`, with an example value.
+pub(crate) fn missing(t: &Table<'_, '_>, key: &str, example: &str) -> Issue {
+    Issue::new(
+        IssueKind::MissingKey,
+        format!("`{}` is required", t.key_path(key)),
+    )
+    .at(t.span(), format!("no `{key}`"))
+    .key(t.key_path(key))
+    .help(format!("write e.g. {key} = {example}"))
+}
+
+/// An `OutOfRange` issue at `node` for the key `path`; `valid` states the range.
+pub(crate) fn out_of_range(node: &Node<'_>, path: &str, valid: &str) -> Issue {
+    Issue::new(
+        IssueKind::OutOfRange,
+        format!("`{path}` is out of range: {valid}"),
+    )
+    .at(node.span(), "out of range")
+    .key(path.to_string())
+    .help(valid.to_string())
+}
+
 /// A required key: its node, or a `MissingKey` issue at the table header.
 pub(crate) fn required<'a, 'i>(
     cx: &mut Context<'_>,

@@ -11,7 +11,7 @@ use ambkit_levitation::{
     Suspension, Winding,
 };
 
-use crate::document::{Context, Node, Table, parse_document, table_items};
+use crate::document::{Context, Node, Table, missing, out_of_range, parse_document, table_items};
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::lti_model::{ModelInfo, read_info, read_model_file};
 use crate::units::Dimension;
@@ -75,12 +75,7 @@ pub struct LgmssModel {
 impl LgmssModel {
     /// `model.name` if given, otherwise the file name without directory and extension.
     pub fn display_name(&self) -> String {
-        match &self.info.name {
-            Some(n) => n.clone(),
-            None => Path::new(&self.file)
-                .file_stem()
-                .map_or_else(|| self.file.clone(), |s| s.to_string_lossy().into_owned()),
-        }
+        self.info.display_name(&self.file)
     }
 
     /// The linear model (minimum-norm equilibrium currents) at yaw `yaw` (rad).
@@ -613,26 +608,6 @@ fn vector(cx: &mut Context<'_>, node: &Node<'_>, path: &str, dim: Dimension) -> 
         }
     }
     ok.then_some(out)
-}
-
-fn missing(t: &Table<'_, '_>, key: &str, example: &str) -> Issue {
-    Issue::new(
-        IssueKind::MissingKey,
-        format!("`{}` is required", t.key_path(key)),
-    )
-    .at(t.span(), format!("no `{key}`"))
-    .key(t.key_path(key))
-    .help(format!("write e.g. {key} = {example}"))
-}
-
-fn out_of_range(node: &Node<'_>, path: &str, valid: &str) -> Issue {
-    Issue::new(
-        IssueKind::OutOfRange,
-        format!("`{path}` is out of range: {valid}"),
-    )
-    .at(node.span(), "out of range")
-    .key(path.to_string())
-    .help(valid.to_string())
 }
 
 fn required(

@@ -18,9 +18,15 @@
 //! - [`load_lgmss_model`] / [`parse_lgmss_model`] read `[lgmss]` large-gap suspension
 //!   files (coil rings or an explicit coil list, the core, LQR weights) into an
 //!   [`LgmssModel`] holding an `ambkit_levitation::Suspension`;
+//! - [`load_rotor_model`] / [`parse_rotor_model`] read rotor and AMB-system files
+//!   (`[rotor]` shaft segments, disks, supports; `[system]` truncation and damping;
+//!   `[[sensor]]`, `[[actuator]]`, `[[controller]]`) into a [`RotorModel`];
+//! - [`load_design_spec`] / [`parse_design_spec`] read bearing-design specs
+//!   (`[requirements]`, `[choices]`, `[catalog]`, `[search]`) into a [`DesignSpec`];
 //! - [`ModelError`] and its [`Issue`]s.
 //!
-//! It depends on the physics crates (`ambkit-lti`, `ambkit-magnetics`, `ambkit-levitation`) and never on `ambkit-report`
+//! It depends on the physics crates (`ambkit-lti`, `ambkit-magnetics`, `ambkit-design`,
+//! `ambkit-levitation`, `ambkit-rotor`) and never on `ambkit-report`
 //! or the CLI; it reads files but never prints.
 //!
 //! ```
@@ -40,11 +46,13 @@
 #![deny(missing_docs)]
 
 mod actuator_model;
+mod design_model;
 mod document;
 mod error;
 mod lgmss_model;
 mod lti_model;
 pub mod matrix_file;
+mod rotor_model;
 mod suggest;
 pub mod units;
 
@@ -52,6 +60,10 @@ pub use actuator_model::{
     ACTUATOR_COMMON_KEYS, ACTUATOR_TOP_LEVEL_KEYS, ACTUATOR_TYPES, ActuatorModel, FORCE_COMPONENTS,
     MATERIAL_PRESETS, OperatingPoint, POSE_KEYS, load_actuator_model, parse_actuator_model,
     parse_controls, parse_pose, parse_range,
+};
+pub use design_model::{
+    AMPLIFIER_KEYS, CATALOG_KEYS, CHOICE_KEYS, DESIGN_TOP_LEVEL_KEYS, DesignSearch, DesignSpec,
+    RANGE_KEYS, REQUIREMENT_KEYS, SEARCH_KEYS, Sizing, load_design_spec, parse_design_spec,
 };
 pub use error::{Issue, IssueKind, ModelError};
 pub use lgmss_model::{
@@ -62,4 +74,10 @@ pub use lgmss_model::{
 pub use lti_model::{
     LtiModel, LtiSystem, MODEL_KEYS, ModelInfo, STATE_SPACE_KEYS, TOP_LEVEL_KEYS,
     TRANSFER_FUNCTION_KEYS, load_lti_model, parse_lti_model,
+};
+pub use rotor_model::{
+    AMB_ACTUATOR_KEYS, CONTROLLER_FACTOR_KINDS, CONTROLLER_KEYS, DIGITAL_KEYS, FeedbackSign,
+    ROTOR_DISK_KEYS, ROTOR_KEYS, ROTOR_MATERIAL_KEYS, ROTOR_POINT_MASS_KEYS, ROTOR_SHAFT_KEYS,
+    ROTOR_SUPPORT_KEYS, ROTOR_TOP_LEVEL_KEYS, RotorModel, SENSOR_KEYS, SYSTEM_KEYS, UNBALANCE_KEYS,
+    load_rotor_model, parse_rotor_model,
 };

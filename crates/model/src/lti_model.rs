@@ -40,6 +40,19 @@ pub struct ModelInfo {
     pub description: Option<String>,
 }
 
+impl ModelInfo {
+    /// `name` if given, otherwise the stem of `file` (the file name without directory
+    /// and extension).
+    pub fn display_name(&self, file: &str) -> String {
+        match &self.name {
+            Some(n) => n.clone(),
+            None => Path::new(file)
+                .file_stem()
+                .map_or_else(|| file.to_string(), |s| s.to_string_lossy().into_owned()),
+        }
+    }
+}
+
 /// The system a model file defines, in the representation it was written in.
 #[derive(Debug, Clone, PartialEq)]
 #[expect(
@@ -86,12 +99,7 @@ impl LtiModel {
 
     /// `model.name` if given, otherwise the file name without directory and extension.
     pub fn display_name(&self) -> String {
-        match &self.info.name {
-            Some(n) => n.clone(),
-            None => Path::new(&self.file)
-                .file_stem()
-                .map_or_else(|| self.file.clone(), |s| s.to_string_lossy().into_owned()),
-        }
+        self.info.display_name(&self.file)
     }
 }
 

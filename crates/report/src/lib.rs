@@ -21,6 +21,11 @@
 //!   gap tables, slew-rate limits, force-map figures).
 //! * [`levitation`]: renderings of `ambkit-levitation` results (K matrices, `I_o`,
 //!   A, B, open-loop and closed-loop tables, LQR gain, currents versus yaw).
+//! * [`rotor`]: renderings of `ambkit-rotor` results (natural frequencies and mode
+//!   shapes, the poles and zeros table of spec Tables 8.1/8.2 with interlacing
+//!   violations, Campbell diagrams, sensitivity peaks with the ISO 14839-3 zone).
+//! * [`simulation`]: renderings of the nonlinear LGMSS simulation (summary
+//!   table, time-series CSV, position/attitude/current figure).
 //! * [`write_atomic`]: write a file via a temporary file and a rename.
 //! * [`ReportError`]: everything above can fail with it.
 //!
@@ -66,6 +71,8 @@ pub mod lti;
 pub mod magnetics;
 pub mod number;
 pub mod plot;
+pub mod rotor;
+pub mod simulation;
 pub mod table;
 mod text;
 

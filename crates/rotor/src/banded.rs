@@ -264,49 +264,51 @@ impl Csr {
         }
     }
 
-    /// From `(row, col, value)` triplets (duplicates summed, exact zeros kept out).
-    /// Cost O(t log t) for t triplets.
-    pub(crate) fn from_triplets(n: usize, mut t: Vec<(usize, usize, f64)>) -> Self {
-        t.sort_unstable_by_key(|&(i, j, _)| (i, j));
-        let mut start = vec![0; n + 1];
-        let (mut col, mut val): (Vec<usize>, Vec<f64>) = (Vec::new(), Vec::new());
-        let mut rows: Vec<usize> = Vec::new();
-        let mut prev: Option<(usize, usize)> = None;
-        for (i, j, v) in t {
-            if prev == Some((i, j)) {
-                if let Some(last) = val.last_mut() {
-                    *last += v;
-                }
-                continue;
-            }
-            prev = Some((i, j));
-            rows.push(i);
-            col.push(j);
-            val.push(v);
-        }
-        // drop exact zeros (e.g. cancelled or all-zero blocks)
-        let mut keep_r = Vec::with_capacity(rows.len());
-        let mut keep_c = Vec::with_capacity(rows.len());
-        let mut keep_v = Vec::with_capacity(rows.len());
-        for ((r, c), v) in rows.into_iter().zip(col).zip(val) {
-            if v != 0.0 {
-                keep_r.push(r);
-                keep_c.push(c);
-                keep_v.push(v);
-            }
-        }
-        for &r in &keep_r {
-            start[r + 1] += 1;
+    /// From `(row, col, value)` triplets (duplicates summed in the order given, exact
+    /// zeros kept out). A counting sort by row, then a sort of each (short) row by
+    /// column. Cost O(t + sum_rows r log r) for t triplets.
+    pub(crate) fn from_triplets(n: usize, t: Vec<(usize, usize, f64)>) -> Self {
+        let mut first = vec![0usize; n + 1];
+        for &(i, _, _) in &t {
+            first[i + 1] += 1;
         }
         for i in 0..n {
-            start[i + 1] += start[i];
+            first[i + 1] += first[i];
         }
-        Self {
-            n,
-            start,
-            col: keep_c,
-            val: keep_v,
+        let mut next = first.clone();
+        // (column, position in the input, value)
+        let mut bucket = vec![(0usize, 0usize, 0.0f64); t.len()];
+        for (seq, (i, j, v)) in t.into_iter().enumerate() {
+            bucket[next[i]] = (j, seq, v);
+            next[i] += 1;
         }
+        let mut start = Vec::with_capacity(n + 1);
+        start.push(0);
+        let (mut col, mut val) = (
+            Vec::with_capacity(bucket.len()),
+            Vec::with_capacity(bucket.len()),
+        );
+        for i in 0..n {
+            let row = &mut bucket[first[i]..first[i + 1]];
+            // duplicates are summed in the order they were given (no allocation)
+            row.sort_unstable_by_key(|&(j, seq, _)| (j, seq));
+            let mut k = 0;
+            while k < row.len() {
+                let j = row[k].0;
+                let mut sum = 0.0;
+                while k < row.len() && row[k].0 == j {
+                    sum += row[k].2;
+                    k += 1;
+                }
+                // drop exact zeros (e.g. cancelled or all-zero blocks)
+                if sum != 0.0 {
+                    col.push(j);
+                    val.push(sum);
+                }
+            }
+            start.push(col.len());
+        }
+        Self { n, start, col, val }
     }
 
     /// Dimension.

@@ -3,6 +3,7 @@
 //! forward or backward whirl at every speed.
 
 use num_complex::Complex64;
+use rayon::prelude::*;
 
 use crate::damped::{
     DampedMode, DampedModeOptions, EigenMethod, Whirl, continue_modes, damped_modes,
@@ -101,7 +102,9 @@ pub fn mac(a: &[Complex64], b: &[Complex64]) -> f64 {
 /// fewer modes than `count` at some speed, and the errors of [`damped_modes`].
 ///
 /// Cost: one [`damped_modes`] per `resync_every` speeds, O((count + margin) n b^2)
-/// Newton continuation at the others, plus O((count + margin)^2 n) for the MACs.
+/// Newton continuation at the others, plus O((count + margin)^2 n) for the MACs. The
+/// stretches between full solves are independent and run in parallel (rayon), as do
+/// the modes of one continuation step; the result is that of a sequential sweep.
 pub fn campbell(rotor: &Rotor, speeds: &[f64], options: &CampbellOptions) -> Result<Campbell> {
     if speeds.is_empty() {
         return Err(RotorError::InvalidOption {
@@ -147,14 +150,39 @@ pub fn campbell(rotor: &Rotor, speeds: &[f64], options: &CampbellOptions) -> Res
         mac: vec![Vec::with_capacity(speeds.len()); k],
     };
     let resync = options.resync_every.max(1);
+    // Every `resync`-th speed starts afresh with a full solve and nothing carries over
+    // from the speeds before it, so the segments between full solves are independent:
+    // they run in parallel (rayon), and the tracking below is sequential. The modes
+    // are therefore the same as in a sequential sweep.
+    let segments: Vec<Result<Vec<Vec<DampedMode>>>> = speeds
+        .par_chunks(resync)
+        .map(|segment| segment_modes(rotor, segment, &per_speed, options.mac_threshold))
+        .collect();
     let mut previous: Vec<DampedMode> = Vec::new();
+    for segment in segments {
+        for modes in segment? {
+            track(&mut out, &mut previous, modes, k, options.mac_threshold);
+        }
+    }
+    Ok(out)
+}
+
+/// The modes at each speed of one segment: a full solve at its first speed, then
+/// Newton continuation from speed to speed (with a full solve whenever it fails).
+fn segment_modes(
+    rotor: &Rotor,
+    speeds: &[f64],
+    per_speed: &DampedModeOptions,
+    mac_threshold: f64,
+) -> Result<Vec<Vec<DampedMode>>> {
+    let mut all = Vec::with_capacity(speeds.len());
     // the modes of the last speed, and (when they were continued from the speed before)
     // their eigenvalues there, for a linear extrapolation of the Newton seeds
     let mut last_all: Vec<DampedMode> = Vec::new();
     let mut before: Option<(f64, Vec<Complex64>)> = None;
     let mut last_speed = 0.0;
     for (i, &speed) in speeds.iter().enumerate() {
-        let continued = if i % resync == 0 || last_all.len() < per_speed.count {
+        let continued = if i == 0 || last_all.len() < per_speed.count {
             None
         } else {
             let seeds: Vec<Complex64> = match &before {
@@ -174,38 +202,49 @@ pub fn campbell(rotor: &Rotor, speeds: &[f64], options: &CampbellOptions) -> Res
                 &last_all,
                 &seeds,
                 CONTINUATION_JUMP,
-                options.mac_threshold,
+                mac_threshold,
             )
         };
         let was_continued = continued.is_some();
         let modes = match continued {
             Some(m) => m,
-            None => damped_modes(rotor, speed, &per_speed)?.modes,
+            None => damped_modes(rotor, speed, per_speed)?.modes,
         };
-        let (chosen, macs) = if previous.is_empty() {
-            ((0..k).collect::<Vec<_>>(), vec![1.0; k])
-        } else {
-            assign(&previous, &modes, options.mac_threshold)
-        };
-        let mut next = Vec::with_capacity(k);
-        for (t, (&j, &m)) in chosen.iter().zip(&macs).enumerate() {
-            let mode = &modes[j];
-            out.eigenvalues[t].push(mode.eigenvalue);
-            out.wd[t].push(mode.wd);
-            out.wn[t].push(mode.wn);
-            out.log_dec[t].push(mode.log_dec);
-            out.whirl[t].push(mode.whirl);
-            out.mac[t].push(m);
-            next.push(mode.clone());
-        }
-        previous = next;
         // an extrapolation needs the same modes in the same order at both speeds
         before =
             was_continued.then(|| (last_speed, last_all.iter().map(|m| m.eigenvalue).collect()));
-        last_all = modes;
+        last_all = modes.clone();
         last_speed = speed;
+        all.push(modes);
     }
-    Ok(out)
+    Ok(all)
+}
+
+/// Appends one speed's `modes` to the tracks of `out`, continuing `previous`.
+fn track(
+    out: &mut Campbell,
+    previous: &mut Vec<DampedMode>,
+    modes: Vec<DampedMode>,
+    k: usize,
+    threshold: f64,
+) {
+    let (chosen, macs) = if previous.is_empty() {
+        ((0..k).collect::<Vec<_>>(), vec![1.0; k])
+    } else {
+        assign(previous, &modes, threshold)
+    };
+    let mut next = Vec::with_capacity(k);
+    for (t, (&j, &m)) in chosen.iter().zip(&macs).enumerate() {
+        let mode = &modes[j];
+        out.eigenvalues[t].push(mode.eigenvalue);
+        out.wd[t].push(mode.wd);
+        out.wn[t].push(mode.wn);
+        out.log_dec[t].push(mode.log_dec);
+        out.whirl[t].push(mode.whirl);
+        out.mac[t].push(m);
+        next.push(mode.clone());
+    }
+    *previous = next;
 }
 
 /// For each previous track, the index of its continuation among `modes` and the MAC.

@@ -8,6 +8,7 @@
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 use num_complex::Complex64;
+use rayon::prelude::*;
 
 use crate::banded::BandLu;
 use crate::element::{X, Y};
@@ -201,7 +202,7 @@ pub fn damped_modes_of(
 /// `min_mac`), leaves the upper half plane or lands on another mode's eigenvalue: then
 /// a full solve is needed.
 ///
-/// Cost: O(modes n b^2).
+/// Cost: O(modes n b^2), the modes in parallel (rayon).
 pub(crate) fn continue_modes(
     rotor: &Rotor,
     speed: f64,
@@ -214,11 +215,21 @@ pub(crate) fn continue_modes(
     let (kl, ku) = [sp.m.bandwidth(), sp.k.bandwidth(), sp.d.bandwidth()]
         .into_iter()
         .fold((0, 0), |(a, b), (c, d)| (a.max(c), b.max(d)));
-    let mut rng = 0x5EED_u64;
+    // The modes are polished independently (in parallel), then checked in order. The
+    // start vectors are given, so the pseudo-random generator is never drawn from.
+    let polished: Vec<Option<Polished>> = previous
+        .par_iter()
+        .zip(seeds.par_iter())
+        .map(|(p, &seed)| {
+            let start: Vec<Complex64> = sp.free.iter().map(|&g| p.shape[g]).collect();
+            let mut rng = 0x5EED_u64;
+            let (l, v) = newton_polish(&sp, kl, ku, seed, Some(&start), jump, &mut rng)?;
+            Some((l, v, start))
+        })
+        .collect();
     let mut out: Vec<DampedMode> = Vec::with_capacity(previous.len());
-    for (p, &seed) in previous.iter().zip(seeds) {
-        let start: Vec<Complex64> = sp.free.iter().map(|&g| p.shape[g]).collect();
-        let (l, v) = newton_polish(&sp, kl, ku, seed, Some(&start), jump, &mut rng)?;
+    for item in polished {
+        let (l, v, start) = item?;
         if crate::campbell::mac(&start, &v) < min_mac || l.im < 0.0 {
             return None;
         }
@@ -295,6 +306,9 @@ fn finish(
 }
 
 type Pairs = Vec<(Complex64, Vec<Complex64>)>;
+
+/// A continued mode: eigenvalue, vector and the start vector it came from.
+type Polished = (Complex64, Vec<Complex64>, Vec<Complex64>);
 
 fn dense(matrices: &RotorMatrices) -> Result<Pairs> {
     let n = matrices.m.nrows();

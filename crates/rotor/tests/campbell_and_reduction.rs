@@ -273,3 +273,26 @@ fn campbell_newton_continuation_equals_a_full_solve_at_every_speed() {
         }
     }
 }
+
+/// The parallel Campbell sweep (independent stretches between full solves, modes of
+/// one continuation step in parallel) gives exactly the result of a single thread:
+/// eigenvalues, MACs and whirl labels bit for bit.
+#[test]
+fn campbell_in_parallel_equals_one_thread_exactly() {
+    let rotor = benchmark_rotor(20);
+    let speeds: Vec<f64> = (0..50).map(|i| 2000.0 * i as f64 / 49.0).collect();
+    let opts = CampbellOptions::default();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| campbell(&rotor, &speeds, &opts).unwrap());
+    let many = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap()
+        .install(|| campbell(&rotor, &speeds, &opts).unwrap());
+    assert_eq!(one.eigenvalues, many.eigenvalues);
+    assert_eq!(one.mac, many.mac);
+    assert_eq!(one.whirl, many.whirl);
+}

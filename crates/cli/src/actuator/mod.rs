@@ -117,6 +117,9 @@ pub fn report_section(model: &ActuatorModel) -> Result<ambkit_report::Section, C
             svg,
             "Nonlinear force at the operating currents over +-40 % of the smallest gap.",
         );
+        // Load capacity at 1.2 T, the low end of Table 2.2's silicon iron (the
+        // `actuator capacity` default).
+        section = section.subsection(crate::capacity::actuator::report_section(model, 1.2)?);
     }
     Ok(section)
 }

@@ -39,6 +39,113 @@ struct CapacityOut {
     polar: Vec<DirectionOut>,
 }
 
+/// One line saying how the capacity was established, and plainly which directions are
+/// not proven optimal.
+fn method_summary(polar: &ambkit_magnetics::capacity::PolarCapacity) -> String {
+    let count = |c: Certificate| {
+        polar
+            .directions
+            .iter()
+            .filter(|d| d.certificate == c)
+            .count()
+    };
+    let total = polar.directions.len();
+    let (tight, enumerated) = (
+        count(Certificate::DualTight),
+        count(Certificate::Enumeration),
+    );
+    let mut parts = vec![format!(
+        "Lagrangian dual bound tight (optimal by duality) in {tight} of {total} directions"
+    )];
+    if enumerated > 0 {
+        parts.push(format!(
+            "global optimum by exhaustive KKT enumeration ({} box faces) in {enumerated}",
+            polar.faces
+        ));
+    }
+    if polar.unproven > 0 {
+        let gap = polar
+            .directions
+            .iter()
+            .filter(|d| d.certificate == Certificate::Unproven)
+            .fold(0.0_f64, |m, d| m.max(d.gap));
+        parts.push(format!(
+            "NOT PROVEN OPTIMAL in {} directions: best flux pattern found, the dual bound is up to {gap:.4} N higher (largest gap)",
+            polar.unproven
+        ));
+    }
+    parts.join("; ")
+}
+
+/// The polar capacity of an actuator model in `directions` directions: in current-law
+/// mode the bias control (if the model names one) stays at its operating value.
+pub fn polar_capacity(
+    model: &ambkit_model::ActuatorModel,
+    mode: CapacityMode,
+    saturation: f64,
+    directions: usize,
+) -> Result<ambkit_magnetics::capacity::PolarCapacity, CliError> {
+    let mut options = CapacityOptions::new(mode, saturation);
+    let selection = CurrentSelection::new(model.selection.clone(), model.controls.clone())?;
+    if mode == CapacityMode::CurrentLaw
+        && let Some(b) = model.bias
+    {
+        // The bias stays at its operating value; the other controls are free.
+        options.fixed_controls.push((
+            b,
+            model.operating_point.control.get(b).copied().unwrap_or(0.0),
+        ));
+    }
+    let problem = CapacityProblem::new(&model.network, Some(&selection), &options)?;
+    Ok(problem.polar(directions)?)
+}
+
+/// The report subsection of an actuator's polar load capacity (spec 2.12): the
+/// limiting and the current-law capacity at `saturation`, as a polar plot and a summary.
+pub fn report_section(
+    model: &ambkit_model::ActuatorModel,
+    saturation: f64,
+) -> Result<ambkit_report::Section, CliError> {
+    let directions = 72;
+    let mut curves = Vec::new();
+    let mut text = Vec::new();
+    for (mode, name) in [
+        (CapacityMode::Limiting, "limiting"),
+        (CapacityMode::CurrentLaw, "current-law"),
+    ] {
+        let polar = polar_capacity(model, mode, saturation, directions)?;
+        let alpha = polar
+            .alpha
+            .map(|a| format!(" (alpha = {a:.4} A_g B_sat^2/mu0)"))
+            .unwrap_or_default();
+        text.push(format!(
+            "{name}: minimum {:.5} N at {:.2} deg{alpha}; {}.",
+            polar.min_capacity,
+            polar.worst_direction.to_degrees(),
+            method_summary(&polar)
+        ));
+        curves.push((
+            format!("{name} capacity"),
+            polar.directions.iter().map(|d| d.direction).collect(),
+            polar.directions.iter().map(|d| d.capacity).collect(),
+        ));
+    }
+    let svg = ambkit_report::design::polar_svg(
+        &format!("Load capacity: {}", model.display_name()),
+        "N",
+        &curves,
+    )?;
+    let mut section =
+        ambkit_report::Section::new(format!("Load capacity (spec 2.12), B_sat = {saturation} T"));
+    for t in text {
+        section = section.paragraph(t);
+    }
+    Ok(section.figure(
+        svg,
+        "Largest force in each direction with |B| <= B_sat in every flux-carrying branch: limiting performance (gap fluxes free up to conservation) and the model's current selection law.",
+    ))
+}
+
 /// Runs the subcommand.
 pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
     let model = crate::actuator::load(&args.file)?;
@@ -62,38 +169,9 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
         CapacityModeArg::CurrentLaw => CapacityMode::CurrentLaw,
         CapacityModeArg::Limiting => CapacityMode::Limiting,
     };
-    let mut options = CapacityOptions::new(mode, saturation);
-    let selection = CurrentSelection::new(model.selection.clone(), model.controls.clone())?;
-    if mode == CapacityMode::CurrentLaw
-        && let Some(b) = model.bias
-    {
-        // The bias stays at its operating value; the other controls are free.
-        options.fixed_controls.push((
-            b,
-            model.operating_point.control.get(b).copied().unwrap_or(0.0),
-        ));
-    }
-    let problem = CapacityProblem::new(&model.network, Some(&selection), &options)?;
-    let polar = problem.polar(args.directions)?;
+    let polar = polar_capacity(&model, mode, saturation, args.directions)?;
     let name = model.display_name();
-    let enumerated = polar
-        .directions
-        .iter()
-        .filter(|d| d.certificate == Certificate::Enumeration)
-        .count();
-    let method = if enumerated == 0 {
-        format!(
-            "global optimum by KKT enumeration of {} box faces; Lagrangian dual bound tight in every direction",
-            polar.faces
-        )
-    } else {
-        format!(
-            "global optimum by exhaustive KKT enumeration of {} box faces; the dual bound is not tight in {enumerated} of {} directions (largest gap {:.4} N)",
-            polar.faces,
-            polar.directions.len(),
-            polar.max_gap
-        )
-    };
+    let method = method_summary(&polar);
     let mode_name = match mode {
         CapacityMode::CurrentLaw => "current-law",
         CapacityMode::Limiting => "limiting",
@@ -135,6 +213,7 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
                     certificate: match d.certificate {
                         Certificate::DualTight => "dual-tight",
                         Certificate::Enumeration => "enumeration",
+                        Certificate::Unproven => "unproven",
                     },
                     flux_density_T: d.flux_density.clone(),
                 })

@@ -3,6 +3,7 @@
 
 pub mod control;
 pub mod model;
+pub mod simulate;
 pub mod yaw;
 
 use std::path::Path;

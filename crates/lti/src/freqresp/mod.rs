@@ -5,12 +5,18 @@
 //! - [`FrequencyMethod::Hessenberg`]: one orthogonal Hessenberg reduction, then an
 //!   O(n^2) solve per frequency and input.
 //! - [`FrequencyMethod::Modal`]: the real block-diagonal ("nearly modal") form of
-//!   spec 8.11.1, then O(n) per frequency and channel.
+//!   spec 8.11.1, then O(n) per frequency and channel. Clusters of (nearly) equal
+//!   eigenvalues, such as the exactly repeated ones of identical x and y planes, stay
+//!   one small block of real dimension r each, solved densely per point (O(r^3)).
 //!
 //! [`FrequencyMethod::Auto`] picks the modal form when the eigenvector basis is well
 //! conditioned (1-norm condition estimate of the column-normalized eigenvector
-//! matrix at most [`MODAL_CONDITION_LIMIT`]) and no pole lies within
-//! [`NEAR_POLE_LIMIT`] (relative) of a requested point; Hessenberg otherwise.
+//! matrix at most [`MODAL_CONDITION_LIMIT`]) and accurate (every eigenvector and
+//! cluster basis has an estimated error `residual / gap` of at most 1e-9), every
+//! cluster block is a multiple of the identity (exactly repeated, semisimple
+//! eigenvalues: otherwise the form is not diagonal, or is defective) and no pole
+//! lies within [`NEAR_POLE_LIMIT`] (relative) of a requested point; Hessenberg
+//! otherwise. Forcing [`FrequencyMethod::Modal`] evaluates the block form anyway.
 //!
 //! Costs for n states, m inputs, p outputs and N points (flops, leading terms):
 //!
@@ -18,11 +24,12 @@
 //! |------------|------------------------------|--------------------------------------|
 //! | Direct     | -                            | 8/3 n^3 (complex LU) + n^2 m         |
 //! | Hessenberg | 10/3 n^3                     | 4 (1 + min(p, m)) n^2                |
-//! | Modal      | ~25 n^3 (eigenvectors) + LU  | 8 n p m                              |
+//! | Modal      | ~27 n^3 (eigenvectors, residuals) + LU | 8 n p m (+ O(r^3 + r^2 m + p r m) per cluster) |
 //!
 //! All methods run single-threaded: the per-point work is too small to split
 //! profitably on two cores, and faer's parallelism is off in this workspace.
 
+mod cluster;
 mod direct;
 mod hessenberg;
 mod modal;

@@ -1,0 +1,270 @@
+//! `ambkit lgmss simulate FILE --scenario release|step|yaw360 [--duration S]
+//! [--model expansion|volume] [--controller digital|continuous]
+//! [--sample-time "1 ms"] [--integrator dopri|rk4|rosenbrock] [--csv out.csv]
+//! [--plot out.svg]`: the nonlinear
+//! 6-DOF simulation of the core under the LQR loop of the file's weights, with
+//! equilibrium-current feed-forward and gain scheduling over yaw.
+//!
+//! The default controller is digital (1 ms, discrete LQR of the
+//! zero-order-hold model, currents held between samples): real magnetic
+//! suspensions are controlled by sampled controllers (spec notes, chapter 7),
+//! and with the currents held the plant between samples is not stiff, so the
+//! run is several hundred times faster than real time (over a thousand times
+//! at `--sample-time "2 ms"`). The continuous law
+//! (`--controller continuous`, or any `--integrator`) evaluates the LQR at
+//! every integrator evaluation; its fast closed-loop poles make it slow.
+
+use std::io::IsTerminal;
+
+use ambkit_levitation::simulate::DEFAULT_SAMPLE_TIME;
+use ambkit_levitation::simulate::integrator::Integrator;
+use ambkit_levitation::{
+    ControlMode, ForceModel, ScenarioKind, SimulationOptions, SimulationResult, Simulator,
+};
+use ambkit_model::units::{Dimension, parse_quantity};
+use ambkit_report::simulation as render;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use super::fmt;
+use crate::args::LgmssSimulateArgs;
+use crate::error::CliError;
+use crate::output::{print, print_json, write_file};
+
+/// The JSON contract of `lgmss simulate --json`: the summary, then the time
+/// series at the sample interval (`currents_A[i][n]` is coil `n` at
+/// `time_s[i]`; `state[i]` is the 13-element state of the CSV columns 2-14).
+#[derive(Serialize)]
+#[expect(
+    non_snake_case,
+    reason = "JSON keys carry their SI units with the units' capitalization"
+)]
+struct SimulateOutput {
+    model: String,
+    scenario: String,
+    force_model: String,
+    controller: String,
+    sample_time_s: Option<f64>,
+    duration_s: f64,
+    coil_names: Vec<String>,
+    current_limits_A: Vec<f64>,
+    max_position_error_m: f64,
+    max_attitude_error_deg: f64,
+    max_current_ratio: f64,
+    saturated: bool,
+    settled: bool,
+    settling_time_s: Option<f64>,
+    final_position_error_m: f64,
+    final_attitude_error_deg: f64,
+    steps: usize,
+    rejected_steps: usize,
+    evaluations: usize,
+    fit_error: Option<ambkit_levitation::simulate::field::FitError>,
+    state_names: Vec<&'static str>,
+    time_s: Vec<f64>,
+    state: Vec<[f64; 13]>,
+    commanded_yaw_deg: Vec<f64>,
+    attitude_error_deg: Vec<[f64; 3]>,
+    currents_A: Vec<Vec<f64>>,
+}
+
+/// The digital controller's sample time from the command line: seconds, or a
+/// time with a unit ("1 ms").
+fn sample_time_arg(text: &str) -> Result<f64, CliError> {
+    let t = text.trim();
+    let parsed = match t.parse::<f64>() {
+        Ok(v) => Ok(v),
+        Err(_) => parse_quantity(t, Dimension::TIME).map_err(|e| e.to_string()),
+    };
+    match parsed {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(CliError::argument(
+            format!("--sample-time {text:?} is {v} s, not a positive finite time"),
+            "give a positive time, e.g. --sample-time \"1 ms\" or --sample-time 0.001",
+        )),
+        Err(e) => Err(CliError::argument(
+            format!("--sample-time {text:?}: {e}"),
+            "give seconds (--sample-time 0.001) or a time with a unit (--sample-time \"1 ms\")",
+        )),
+    }
+}
+
+/// One sentence on the run.
+pub fn verdict(r: &SimulationResult) -> String {
+    let m = &r.metrics;
+    format!(
+        "Scenario '{}': max position error {} mm, max attitude error {} deg, max |I|/limit {}{}; {}.",
+        r.scenario,
+        fmt(1e3 * m.max_position_error),
+        fmt(m.max_attitude_error.to_degrees()),
+        fmt(m.max_current_ratio),
+        if m.saturated { " (saturated)" } else { "" },
+        match (m.settled, m.settling_time) {
+            (true, Some(t)) => format!("settled after {} s", fmt(t)),
+            _ => "NOT settled".to_string(),
+        }
+    )
+}
+
+fn progress_bar(quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(1000);
+    if let Ok(style) =
+        ProgressStyle::with_template("{spinner} simulating [{bar:30}] {percent}% ({eta} left)")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Runs the subcommand.
+pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
+    let kind: ScenarioKind = args.scenario.parse().map_err(|_| {
+        CliError::argument(
+            format!("--scenario {:?} is not a known scenario", args.scenario),
+            "use one of --scenario release, --scenario step, --scenario yaw360",
+        )
+    })?;
+    let model = super::load(&args.file)?;
+    let mut options = match args.model.as_str() {
+        "expansion" => SimulationOptions::new(model.lqr.clone()),
+        "volume" => SimulationOptions::volume(model.lqr.clone()),
+        other => {
+            return Err(CliError::argument(
+                format!("--model {other:?} is not a force model"),
+                "use --model expansion (second-order field expansion) or --model volume (volume integration)",
+            ));
+        }
+    };
+    let digital = match (args.controller.as_deref(), &args.integrator) {
+        (None, None) | (Some("digital"), None) => true,
+        (None, Some(_)) | (Some("continuous"), _) => false,
+        (Some("digital"), Some(_)) => {
+            return Err(CliError::argument(
+                "--integrator applies to the continuous controller, not to --controller digital",
+                "drop --integrator (the digital mode integrates by RK4 between samples) or use --controller continuous",
+            ));
+        }
+        (Some(other), _) => {
+            return Err(CliError::argument(
+                format!("--controller {other:?} is not a controller"),
+                "use --controller digital (sampled, zero-order hold) or --controller continuous",
+            ));
+        }
+    };
+    if args.sample_time.is_some() && !digital {
+        return Err(CliError::argument(
+            "--sample-time applies to the digital controller",
+            "drop --sample-time or use --controller digital",
+        ));
+    }
+    if digital {
+        let sample_time = match &args.sample_time {
+            Some(text) => sample_time_arg(text)?,
+            None => DEFAULT_SAMPLE_TIME,
+        };
+        options.control = ControlMode::DigitalLqr {
+            sample_time,
+            substeps: 1,
+        };
+    }
+    options.integrator = match args.integrator.as_deref().unwrap_or("dopri") {
+        "dopri" => options.integrator,
+        "rk4" => Integrator::Rk4 {
+            step: args.step.unwrap_or(1e-5),
+        },
+        "rosenbrock" => Integrator::Rosenbrock {
+            step: args.step.unwrap_or(1e-3),
+        },
+        other => {
+            return Err(CliError::argument(
+                format!("--integrator {other:?} is not an integrator"),
+                "use --integrator dopri (adaptive), rk4 or rosenbrock (fixed step, --step S)",
+            ));
+        }
+    };
+    if let Some(dt) = args.sample {
+        options.sample_interval = dt;
+    }
+    if let Some(deg) = args.gain_step {
+        options.gain_step = deg.to_radians();
+    }
+    let duration = args.duration.unwrap_or_else(|| kind.default_duration());
+    let system = &model.suspension;
+    let scenario = kind.scenario(duration, system.core().mass(), system.gravity());
+    let sim = Simulator::new(system, &options)?;
+    let bar = progress_bar(args.common.quiet || args.common.json);
+    let result = sim.run(&scenario, &mut |f| bar.set_position((1000.0 * f) as u64));
+    bar.finish_and_clear();
+    let result = result?;
+    let name = model.display_name();
+    if let Some(path) = &args.csv {
+        write_file(path, render::trajectory_csv(&result)?.as_bytes())?;
+    }
+    if let Some(path) = &args.plot {
+        let svg = render::trajectory_svg(
+            &format!("Nonlinear simulation '{}': {name}", result.scenario),
+            &result,
+        )?;
+        write_file(path, svg.as_bytes())?;
+    }
+    if args.common.json {
+        let m = &result.metrics;
+        return print_json(&SimulateOutput {
+            model: name,
+            scenario: result.scenario.clone(),
+            force_model: match options.force_model {
+                ForceModel::Expansion => "expansion".into(),
+                ForceModel::Volume(_) => "volume".into(),
+            },
+            controller: if digital { "digital" } else { "continuous" }.into(),
+            sample_time_s: match options.control {
+                ControlMode::DigitalLqr { sample_time, .. } => Some(sample_time),
+                _ => None,
+            },
+            duration_s: duration,
+            coil_names: result.coil_names.clone(),
+            current_limits_A: result.current_limits.clone(),
+            max_position_error_m: m.max_position_error,
+            max_attitude_error_deg: m.max_attitude_error.to_degrees(),
+            max_current_ratio: m.max_current_ratio,
+            saturated: m.saturated,
+            settled: m.settled,
+            settling_time_s: m.settling_time,
+            final_position_error_m: m.final_position_error,
+            final_attitude_error_deg: m.final_attitude_error.to_degrees(),
+            steps: result.stats.steps,
+            rejected_steps: result.stats.rejected,
+            evaluations: result.stats.evaluations,
+            fit_error: result.fit_error,
+            state_names: ambkit_levitation::simulate::dynamics::SIMULATION_STATE_NAMES.to_vec(),
+            time_s: result.samples.iter().map(|s| s.time).collect(),
+            state: result.samples.iter().map(|s| s.state).collect(),
+            commanded_yaw_deg: result
+                .samples
+                .iter()
+                .map(|s| s.commanded_yaw.to_degrees())
+                .collect(),
+            attitude_error_deg: result
+                .samples
+                .iter()
+                .map(|s| s.attitude_error.map(f64::to_degrees))
+                .collect(),
+            currents_A: result.samples.iter().map(|s| s.currents.clone()).collect(),
+        });
+    }
+    if args.common.quiet {
+        return Ok(());
+    }
+    let mut text = format!("{}\n{}\n\n", super::summary(&model), verdict(&result));
+    text.push_str(&render::summary_table(&result)?.to_text());
+    if let Some(path) = &args.csv {
+        text.push_str(&format!("\ntime series written to {}\n", path.display()));
+    }
+    if let Some(path) = &args.plot {
+        text.push_str(&format!("trajectory plot written to {}\n", path.display()));
+    }
+    print(&text)
+}

@@ -1,0 +1,360 @@
+//! `ambkit rotor <verb>`: rotor-only analyses of a rotor model file (natural frequencies
+//! and mode shapes, critical speed map, Campbell diagram), plus what the rotor and
+//! system commands share: loading, the speed and range arguments, the report section.
+
+pub mod campbell;
+pub mod csmap;
+pub mod modes;
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use ambkit_model::units::{Dimension, parse_quantity};
+use ambkit_model::{RotorModel, load_rotor_model, parse_range};
+use clap::{Args, Subcommand};
+
+use crate::args::CommonArgs;
+use crate::error::CliError;
+
+/// `ambkit rotor <verb>`.
+#[derive(Debug, Subcommand)]
+pub enum RotorCommand {
+    /// Undamped planar natural frequencies and mode shapes of the rotor on its passive
+    /// supports and constraints (spec 8.12), without the AMB loop.
+    Modes(ModesArgs),
+    /// Critical speed map: undamped natural frequencies versus an isotropic support
+    /// stiffness at the bearings (spec fig 8.15).
+    Csmap(CsmapArgs),
+    /// Campbell diagram of the rotor on its passive supports (AMB loop open): damped
+    /// whirl frequencies versus speed, tracked by MAC and labelled forward or backward
+    /// whirl (spec 8.1.2).
+    Campbell(CampbellArgs),
+}
+
+/// `ambkit rotor csmap`.
+#[derive(Debug, Args)]
+pub struct CsmapArgs {
+    /// Rotor model file (TOML) with [[rotor.shaft]] tables.
+    pub file: PathBuf,
+    /// Stiffness range "a..b" or "a..b:n" (log-spaced, default 41 points); bare
+    /// numbers are N/m. The springs act at the actuators (or the spring supports).
+    #[arg(long, default_value = "1e5..1e9")]
+    pub stiffness: String,
+    /// Number of modes.
+    #[arg(long, default_value_t = 4)]
+    pub count: usize,
+    /// Write the map (SVG) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit rotor modes`.
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    /// Rotor model file (TOML) with [[rotor.shaft]] tables.
+    pub file: PathBuf,
+    /// Number of modes (lowest first, rigid-body modes included).
+    #[arg(long, default_value_t = 8)]
+    pub count: usize,
+    /// Write the mode shapes (SVG) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit rotor campbell`.
+#[derive(Debug, Args)]
+pub struct CampbellArgs {
+    /// Rotor model file (TOML) with [[rotor.shaft]] tables.
+    pub file: PathBuf,
+    /// Speed range "a..b" with an optional point count "a..b:n" (default 41 points);
+    /// bare numbers are rpm, e.g. "0..20000rpm", "0..2000 rad/s:81".
+    #[arg(long)]
+    pub speeds: String,
+    /// Number of tracked modes.
+    #[arg(long, default_value_t = 8)]
+    pub count: usize,
+    /// Write the Campbell diagram (SVG) to this file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// Runs `ambkit rotor <verb>`.
+pub fn run(command: &RotorCommand) -> Result<(), CliError> {
+    match command {
+        RotorCommand::Modes(a) => modes::run(a),
+        RotorCommand::Csmap(a) => csmap::run(a),
+        RotorCommand::Campbell(a) => campbell::run(a),
+    }
+}
+
+/// Loads and validates a rotor model file (errors carry the file, line and key).
+pub fn load(path: &Path) -> Result<RotorModel, CliError> {
+    Ok(load_rotor_model(path)?)
+}
+
+/// rad/s to rpm.
+pub fn rpm(speed: f64) -> f64 {
+    speed * 60.0 / (2.0 * PI)
+}
+
+/// A speed from the command line: a bare number in rpm, or a quantity with a unit
+/// ("1000 rad/s", "150 Hz"); must be finite and >= 0.
+pub fn speed_arg(flag: &str, text: &str) -> Result<f64, CliError> {
+    let t = text.trim();
+    let value = match t.parse::<f64>() {
+        Ok(v) => Ok(v * 2.0 * PI / 60.0),
+        Err(_) => parse_quantity(t, Dimension::ANGULAR_VELOCITY).map_err(|e| e.to_string()),
+    };
+    match value {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(_) => Err(CliError::argument(
+            format!("{flag} {text:?} must be a finite speed >= 0"),
+            "for example 12000 (rpm) or \"1000 rad/s\"",
+        )),
+        Err(e) => Err(CliError::argument(
+            format!("{flag} {text:?}: {e}"),
+            "give rpm (12000) or a speed with a unit (\"1000 rad/s\", \"150 Hz\")",
+        )),
+    }
+}
+
+/// The unit part of a quantity text (`"20000rpm"` -> `"rpm"`), if it has a number first.
+fn unit_of(text: &str) -> Option<&str> {
+    let t = text.trim();
+    (1..=t.len())
+        .rev()
+        .filter(|&i| t.is_char_boundary(i))
+        .find(|&i| t[..i].trim().parse::<f64>().is_ok())
+        .map(|i| t[i..].trim())
+        .filter(|u| !u.is_empty())
+}
+
+/// A range argument `"a..b"` or `"a..b:n"` of dimension `dim`: the ends (SI) and the
+/// point count (`points` when not given). A bare end takes the other end's unit, or
+/// `bare_unit` when neither has one (so "0..20000rpm" and "0..20000" are both rpm
+/// for a speed). The ends are read by [`ambkit_model::parse_range`].
+pub fn range_arg(
+    flag: &str,
+    text: &str,
+    dim: Dimension,
+    bare_unit: &str,
+    points: usize,
+) -> Result<(f64, f64, usize), CliError> {
+    let help = format!(
+        "write {flag} \"a..b\" or \"a..b:n\" (n points), e.g. {flag} \"0..20000rpm:41\"; bare numbers are {bare_unit}"
+    );
+    let (body, count) = match text.rsplit_once(':') {
+        Some((b, n)) => match n.trim().parse::<usize>() {
+            Ok(n) if n >= 2 => (b, n),
+            _ => {
+                return Err(CliError::argument(
+                    format!("{flag} {text:?}: the point count {n:?} must be a whole number >= 2"),
+                    help,
+                ));
+            }
+        },
+        None => (text, points),
+    };
+    let Some((lo, hi)) = body.split_once("..") else {
+        return Err(CliError::argument(
+            format!("{flag} {text:?} needs two ends separated by `..`"),
+            help,
+        ));
+    };
+    let unit = unit_of(hi).or_else(|| unit_of(lo)).unwrap_or(bare_unit);
+    let with_unit = |end: &str| {
+        if end.trim().parse::<f64>().is_ok() {
+            format!("{} {unit}", end.trim())
+        } else {
+            end.trim().to_string()
+        }
+    };
+    let joined = format!("{}..{}", with_unit(lo), with_unit(hi));
+    let (a, b) = parse_range(&joined, dim)
+        .map_err(|e| CliError::argument(format!("{flag} {text:?}: {e}"), help.clone()))?;
+    if !(a.is_finite() && b.is_finite()) || b <= a {
+        return Err(CliError::argument(
+            format!("{flag} {text:?}: the range is empty (the end must exceed the start)"),
+            help,
+        ));
+    }
+    Ok((a, b, count))
+}
+
+/// `n` equally spaced values from `a` to `b`.
+pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| a + (b - a) * k as f64 / (n.max(2) - 1) as f64)
+        .collect()
+}
+
+/// A number with 6 significant digits.
+pub fn fmt(v: f64) -> String {
+    ambkit_report::NumberFormat::significant(6).format(v)
+}
+
+/// One line on the rotor: nodes, elements, length, mass, disks, supports, devices.
+pub fn summary(model: &RotorModel) -> String {
+    let r = &model.rotor;
+    let length = r.node_positions().last().copied().unwrap_or(0.0);
+    let plant = match model.modes {
+        Some(m) => format!(
+            "plant truncated to {m} modes per plane with {} % modal damping",
+            fmt(100.0 * model.modal_damping)
+        ),
+        None => "full finite-element plant".to_string(),
+    };
+    format!(
+        "{}: {} shaft elements, {} nodes, length {} m, mass {} kg, {} disks, {} supports, {} constraints; {} sensors, {} actuators, {} axis controllers; {plant}.",
+        model.display_name(),
+        r.shaft().len(),
+        r.node_count(),
+        fmt(length),
+        fmt(r.total_mass()),
+        r.disks().len(),
+        r.supports().len(),
+        r.constraints().len(),
+        model.sensors.len(),
+        model.actuators.len(),
+        model.controllers.len(),
+    )
+}
+
+/// The rotor section of `ambkit report`: the summary, the natural frequencies and mode
+/// shapes, and for a model with an AMB loop the closed-loop stability (EIGS table and
+/// verdict), the poles and zeros of the first x-axis controller's plant with its
+/// interlacing violations, and the sensitivity peaks with their plot.
+pub fn report_section(model: &RotorModel) -> Result<ambkit_report::Section, CliError> {
+    use ambkit_report::Section;
+    use ambkit_report::rotor as render;
+    let name = model.display_name();
+    let mut section = Section::new(format!("Rotor: {name}"))
+        .paragraph(format!("Source: {}.", model.file))
+        .paragraph(summary(model));
+    if let Some(d) = &model.info.description {
+        section = section.paragraph(d.clone());
+    }
+    let modes = modes::planar(model, 8)?;
+    let hz: Vec<f64> = modes.iter().map(|m| m.hz).collect();
+    let shapes: Vec<Vec<f64>> = modes.iter().map(|m| m.shape.clone()).collect();
+    section = section.subsection(
+        Section::new("Natural frequencies and mode shapes (spec 8.12)")
+            .table(render::modes_table(
+                "Undamped planar modes (x-z plane) on the passive supports, AMB loop open",
+                &hz,
+            )?)
+            .figure(
+                render::mode_shapes_svg(
+                    &format!("Mode shapes: {name}"),
+                    model.rotor.node_positions(),
+                    &shapes,
+                    &hz,
+                )?,
+                "Translation x along the rotor, each mode normalized to a largest value of 1.",
+            ),
+    );
+    if !model.has_control() {
+        return Ok(section);
+    }
+    let speed = model.speed;
+    let cl = crate::system::closed_loop(model, speed)?;
+    let table = cl.eigen_table()?;
+    let mut eig = Section::new(format!(
+        "Closed-loop stability at {} rpm (EIGS form, spec Table 8.3)",
+        fmt(rpm(speed))
+    ))
+    .paragraph(format!(
+        "{} states: rotor, sensors, amplifiers and controllers (nothing reduced to bearing coefficients).",
+        cl.system.states()
+    ));
+    for t in ambkit_report::lti::eigen_tables(&table)? {
+        if !t.rows().is_empty() {
+            eig = eig.table(t);
+        }
+    }
+    eig = eig.paragraph(if table.stable {
+        "Stable: every closed-loop eigenvalue has a negative real part."
+    } else {
+        "Unstable: at least one closed-loop eigenvalue has a non-negative real part."
+    });
+    section = section.subsection(eig);
+    if let Some(c) = model.controllers.iter().find(|c| c.output.ends_with(".x")) {
+        let (t, input, output) = crate::system::poles_zeros::table(model, &c.output, &c.input)?;
+        section = section.subsection(
+            Section::new(format!(
+                "Poles and zeros from {input} to {output} (spec Tables 8.1/8.2)"
+            ))
+            .table(render::pole_zero_table("Open-loop plant, speed 0", &t)?)
+            .paragraph(render::interlacing_text(&t)),
+        );
+    }
+    if table.stable {
+        let axes = crate::system::sensitivity::sensitivities(model, speed)?;
+        let (f, curves) = crate::system::sensitivity::curves(&axes)?;
+        section = section.subsection(
+            Section::new("Sensitivity (ISO 14839-3)")
+                .table(render::sensitivity_table(&axes)?)
+                .figure(
+                    render::sensitivity_svg(&format!("Sensitivity: {name}"), &f, &curves)?,
+                    "|S| of each AMB axis with the other loops closed; dashed lines are the zone limits A/B, B/C and C/D.",
+                ),
+        );
+    }
+    Ok(section)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, reason = "tests fail loudly by design")]
+
+    use super::*;
+
+    /// "0..20000rpm": the bare start takes the end's unit; ":n" sets the count.
+    #[test]
+    fn ranges_share_the_unit_and_take_a_count() {
+        let rpm = 2.0 * PI / 60.0;
+        let (a, b, n) = range_arg(
+            "--speeds",
+            "0..20000rpm",
+            Dimension::ANGULAR_VELOCITY,
+            "rpm",
+            41,
+        )
+        .unwrap();
+        assert_eq!((a, n), (0.0, 41));
+        assert!((b - 20000.0 * rpm).abs() < 1e-9);
+        let (a, b, n) = range_arg(
+            "--speeds",
+            "1000..2000:5",
+            Dimension::ANGULAR_VELOCITY,
+            "rpm",
+            41,
+        )
+        .unwrap();
+        assert!((a - 1000.0 * rpm).abs() < 1e-9 && (b - 2000.0 * rpm).abs() < 1e-9 && n == 5);
+        let (a, b, _) =
+            range_arg("--pole", "1 kHz..100 kHz", Dimension::FREQUENCY, "Hz", 41).unwrap();
+        assert_eq!((a, b), (1e3, 1e5));
+        let (a, b, _) =
+            range_arg("--stiffness", "1e5..1e9", Dimension::STIFFNESS, "N/m", 41).unwrap();
+        assert_eq!((a, b), (1e5, 1e9));
+        for bad in ["5000..100", "0..10:1", "0..10:x", "10", "0..5 mm"] {
+            assert!(
+                range_arg("--speeds", bad, Dimension::ANGULAR_VELOCITY, "rpm", 41).is_err(),
+                "{bad}"
+            );
+        }
+        assert!((speed_arg("--speed", "12000").unwrap() - 12000.0 * rpm).abs() < 1e-9);
+        assert!(speed_arg("--speed", "-1").is_err());
+        assert_eq!(linspace(0.0, 1.0, 3), vec![0.0, 0.5, 1.0]);
+    }
+}

@@ -1,0 +1,121 @@
+//! `ambkit system sensitivity FILE`: the sensitivity of every AMB axis with the other
+//! loops closed, its peak and ISO 14839-3 zone.
+
+use std::f64::consts::PI;
+
+use ambkit_lti::bode::{default_frequency_range, logspace};
+use ambkit_lti::freqresp::{FrequencyOptions, frequency_response};
+use ambkit_model::RotorModel;
+use ambkit_rotor::AxisSensitivity;
+use serde::Serialize;
+
+use super::SensitivityArgs;
+use crate::error::CliError;
+use crate::output::{print, print_json, write_file};
+
+/// The JSON contract of `system sensitivity --json`.
+#[derive(Serialize)]
+struct SensitivityOutput {
+    model: String,
+    speed_rpm: f64,
+    axes: Vec<AxisJson>,
+}
+
+#[derive(Serialize)]
+struct AxisJson {
+    axis: String,
+    peak: f64,
+    peak_db: f64,
+    peak_hz: f64,
+    zone: &'static str,
+}
+
+/// The sensitivity of every actuator axis of `model` at `speed` (rad/s). Errors (exit
+/// code 1) when the closed loop is unstable.
+pub fn sensitivities(model: &RotorModel, speed: f64) -> Result<Vec<AxisSensitivity>, CliError> {
+    let cl = super::closed_loop(model, speed)?;
+    if !cl.eigen_table()?.stable {
+        return Err(super::unstable("sensitivity", model, speed));
+    }
+    cl.actuator_axes
+        .iter()
+        .map(|a| Ok(cl.sensitivity(a)?))
+        .collect()
+}
+
+/// Named curves `(name, values)` over a common grid.
+pub type Curves = Vec<(String, Vec<f64>)>;
+
+/// `(frequencies in Hz, [(axis, |S| in dB)])` on a grid of 400 points (plus the peak frequencies) from 300 times
+/// below the lowest peak to above the fastest pole or zero of the first axis.
+pub fn curves(axes: &[AxisSensitivity]) -> Result<(Vec<f64>, Curves), CliError> {
+    let Some(first) = axes.first() else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let (lo, hi) = default_frequency_range(&first.system)?;
+    // From 300 times below the lowest peak (the integrator's slope below is of no
+    // interest and would squeeze the plot), at most down to the default range.
+    let lowest_peak = axes.iter().map(|a| a.peak_hz).fold(f64::INFINITY, f64::min);
+    let lo = lo.max(2.0 * PI * lowest_peak / 300.0).min(0.5 * hi);
+    // The grid holds every axis's peak frequency, so that the curves show the peaks.
+    let mut omega = logspace(lo, hi, 400)?;
+    omega.extend(axes.iter().map(|a| 2.0 * PI * a.peak_hz));
+    omega.sort_by(f64::total_cmp);
+    let hz: Vec<f64> = omega.iter().map(|w| w / (2.0 * PI)).collect();
+    let mut out = Vec::with_capacity(axes.len());
+    for a in axes {
+        let r = frequency_response(&a.system, &omega, &FrequencyOptions::default())?;
+        let db = r
+            .channel(0, 0)
+            .iter()
+            .map(|v| 20.0 * v.norm().max(1e-300).log10())
+            .collect();
+        out.push((a.axis.clone(), db));
+    }
+    Ok((hz, out))
+}
+
+/// Runs the subcommand.
+pub fn run(args: &SensitivityArgs) -> Result<(), CliError> {
+    let model = crate::rotor::load(&args.file)?;
+    let speed = super::speed(&model, &args.speed)?;
+    let axes = sensitivities(&model, speed)?;
+    let name = model.display_name();
+    if let Some(path) = &args.plot {
+        let (hz, c) = curves(&axes)?;
+        let svg = ambkit_report::rotor::sensitivity_svg(&format!("Sensitivity: {name}"), &hz, &c)?;
+        write_file(path, svg.as_bytes())?;
+    }
+    if args.common.json {
+        return print_json(&SensitivityOutput {
+            model: name,
+            speed_rpm: crate::rotor::rpm(speed),
+            axes: axes
+                .iter()
+                .map(|a| AxisJson {
+                    axis: a.axis.clone(),
+                    peak: a.peak,
+                    peak_db: 20.0 * a.peak.log10(),
+                    peak_hz: a.peak_hz,
+                    zone: ambkit_report::rotor::zone_label(a.zone),
+                })
+                .collect(),
+        });
+    }
+    if args.common.quiet {
+        return Ok(());
+    }
+    let mut text = format!(
+        "{}\nclosed loop at {} rpm\n\n",
+        crate::rotor::summary(&model),
+        crate::rotor::fmt(crate::rotor::rpm(speed))
+    );
+    text.push_str(&ambkit_report::rotor::sensitivity_table(&axes)?.to_text());
+    if let Some(path) = &args.plot {
+        text.push_str(&format!(
+            "\nsensitivity plot written to {}\n",
+            path.display()
+        ));
+    }
+    print(&text)
+}

@@ -1,0 +1,1019 @@
+//! The coil fields near the nominal core position as fitted polynomials, so
+//! that the simulation can evaluate B, `[dB]` and `B_(ij)k` at the moving core
+//! in a few microseconds instead of running the winding quadrature of every
+//! coil at every step.
+//!
+//! For each coil `n` and each component `i`, `B_i,n(p)` per ampere is a
+//! polynomial of total degree `D` in `u = p / r` (`r`: the fit radius). The
+//! coefficients are the least-squares fit (QR) to the exact values, gradients
+//! and second-order gradients (forward-mode automatic differentiation, see
+//! [`crate::Coil::expansion_per_ampere`]) at sample points filling the ball
+//! `|p| <= r`; every derivative equation is scaled by `r^order`, so all
+//! equations are dimensionally alike. The fit is then checked against the
+//! exact expansion at other points of the ball and the largest relative
+//! deviation is kept ([`FitError`]). Because the field is linear in the
+//! currents, one evaluation first combines the coefficient vectors with the
+//! currents (O(m N_D)) and then evaluates a single polynomial.
+#![allow(
+    clippy::needless_range_loop,
+    reason = "index loops mirror the tensor and Runge-Kutta notation"
+)]
+
+use faer::Mat;
+use faer::linalg::solvers::SolveLstsq;
+use serde::{Deserialize, Serialize};
+
+use crate::array::CoilArray;
+use crate::error::LevitationError;
+use crate::field::FieldExpansion;
+
+/// Highest polynomial degree accepted for a fitted field.
+pub const MAX_FIT_DEGREE: usize = 10;
+
+/// Largest deviation of a fitted field from the exact one over the check
+/// points, relative to the largest magnitude of that quantity over all coils
+/// and check points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct FitError {
+    /// B (relative).
+    pub b: f64,
+    /// `[dB]` (relative).
+    pub gradient: f64,
+    /// `B_(ij)k` (relative).
+    pub second_gradient: f64,
+}
+
+/// Polynomial models of every coil's field per ampere in a ball about the
+/// origin (the nominal core centroid).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedField {
+    degree: usize,
+    radius: f64,
+    exponents: Vec<[usize; 3]>,
+    /// `coefficients[n][i * N + k]`: coil n, component i, monomial k (T/A).
+    coefficients: Vec<Vec<f64>>,
+    error: FitError,
+}
+
+/// Monomial values and derivatives at one point (normalized coordinates).
+#[derive(Debug, Clone)]
+pub(crate) struct MonomialTable {
+    /// `[value, d/du_x, d/du_y, d/du_z, d2 xx, xy, xz, yy, yz, zz, then the
+    /// ten third derivatives xxx, xxy, xxz, xyy, xyz, xzz, yyy, yyz, yzz, zzz]`
+    /// per monomial.
+    pub rows: Vec<[f64; 20]>,
+}
+
+fn exponents(degree: usize) -> Vec<[usize; 3]> {
+    let mut out = Vec::new();
+    for total in 0..=degree {
+        for a in (0..=total).rev() {
+            for b in (0..=total - a).rev() {
+                out.push([a, b, total - a - b]);
+            }
+        }
+    }
+    out
+}
+
+/// Powers `u^k` and their first three derivatives for `k = 0..=degree`.
+#[inline]
+fn powers(u: f64, degree: usize, p: &mut [f64], d1: &mut [f64], d2: &mut [f64], d3: &mut [f64]) {
+    p[0] = 1.0;
+    for k in 1..=degree {
+        p[k] = p[k - 1] * u;
+    }
+    d1[0] = 0.0;
+    d2[0] = 0.0;
+    d3[0] = 0.0;
+    for k in 1..=degree {
+        d1[k] = k as f64 * p[k - 1];
+        d2[k] = if k >= 2 {
+            (k * (k - 1)) as f64 * p[k - 2]
+        } else {
+            0.0
+        };
+        d3[k] = if k >= 3 {
+            (k * (k - 1) * (k - 2)) as f64 * p[k - 3]
+        } else {
+            0.0
+        };
+    }
+}
+
+impl MonomialTable {
+    pub(crate) fn new(n: usize) -> Self {
+        Self {
+            rows: vec![[0.0; 20]; n],
+        }
+    }
+
+    /// Fills the table at normalized point `u` up to derivative order `order`
+    /// (1, 2 or 3).
+    #[inline]
+    pub(crate) fn fill(&mut self, exps: &[[usize; 3]], degree: usize, u: [f64; 3], order: usize) {
+        let mut p = [[0.0; MAX_FIT_DEGREE + 1]; 3];
+        let mut d1 = [[0.0; MAX_FIT_DEGREE + 1]; 3];
+        let mut d2 = [[0.0; MAX_FIT_DEGREE + 1]; 3];
+        let mut d3 = [[0.0; MAX_FIT_DEGREE + 1]; 3];
+        for c in 0..3 {
+            powers(u[c], degree, &mut p[c], &mut d1[c], &mut d2[c], &mut d3[c]);
+        }
+        for (row, e) in self.rows.iter_mut().zip(exps) {
+            let (x, y, z) = (p[0][e[0]], p[1][e[1]], p[2][e[2]]);
+            let (dx, dy, dz) = (d1[0][e[0]], d1[1][e[1]], d1[2][e[2]]);
+            row[0] = x * y * z;
+            row[1] = dx * y * z;
+            row[2] = x * dy * z;
+            row[3] = x * y * dz;
+            if order >= 2 {
+                let (xx, yy, zz) = (d2[0][e[0]], d2[1][e[1]], d2[2][e[2]]);
+                row[4] = xx * y * z;
+                row[5] = dx * dy * z;
+                row[6] = dx * y * dz;
+                row[7] = x * yy * z;
+                row[8] = x * dy * dz;
+                row[9] = x * y * zz;
+                if order >= 3 {
+                    // xxx, xxy, xxz, xyy, xyz, xzz, yyy, yyz, yzz, zzz
+                    row[10] = d3[0][e[0]] * y * z;
+                    row[11] = xx * dy * z;
+                    row[12] = xx * y * dz;
+                    row[13] = dx * yy * z;
+                    row[14] = dx * dy * dz;
+                    row[15] = dx * y * zz;
+                    row[16] = x * d3[1][e[1]] * z;
+                    row[17] = x * yy * dz;
+                    row[18] = x * dy * zz;
+                    row[19] = x * y * d3[2][e[2]];
+                }
+            }
+        }
+    }
+}
+
+/// Sample points filling the ball of radius 1: a cubic grid of `n` points per
+/// side clipped to the ball, plus 26 points on its surface.
+fn ball_points(n: usize, shrink: f64, rotate: bool) -> Vec<[f64; 3]> {
+    let mut pts = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let f = |q: usize| -1.0 + 2.0 * q as f64 / (n - 1) as f64;
+                let p = [f(i), f(j), f(k)].map(|c| c * shrink);
+                if p.iter().map(|c| c * c).sum::<f64>() <= 1.0 + 1e-12 {
+                    pts.push(p);
+                }
+            }
+        }
+    }
+    for i in -1i32..=1 {
+        for j in -1i32..=1 {
+            for k in -1i32..=1 {
+                if i == 0 && j == 0 && k == 0 {
+                    continue;
+                }
+                let mut d = [i as f64, j as f64, k as f64];
+                if rotate {
+                    // Off-grid directions for the check.
+                    d = [
+                        d[0] + 0.31 * d[1],
+                        d[1] - 0.17 * d[2] + 0.05,
+                        d[2] + 0.23 * d[0],
+                    ];
+                }
+                let norm = d.iter().map(|c| c * c).sum::<f64>().sqrt();
+                pts.push(d.map(|c| c / norm * shrink.min(1.0)));
+            }
+        }
+    }
+    pts
+}
+
+impl FittedField {
+    /// Fits every coil of `array` in the ball `|p| <= radius` (m) with
+    /// polynomials of total degree `degree` (2..=[`MAX_FIT_DEGREE`]). Costs
+    /// O(m P) exact expansions for P sample points (about 150), plus a QR
+    /// factorization.
+    pub fn new(array: &CoilArray, degree: usize, radius: f64) -> Result<Self, LevitationError> {
+        if !(2..=MAX_FIT_DEGREE).contains(&degree) {
+            return Err(LevitationError::InvalidParameter {
+                owner: "fitted field".into(),
+                parameter: "degree",
+                value: degree as f64,
+                valid: "the polynomial degree must be an integer in 2..=10",
+            });
+        }
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(LevitationError::InvalidParameter {
+                owner: "fitted field".into(),
+                parameter: "radius",
+                value: radius,
+                valid: "the fit radius must be finite and > 0 m",
+            });
+        }
+        let exps = exponents(degree);
+        let nm = exps.len();
+        let side = if degree <= 6 { 7 } else { 9 };
+        let samples = ball_points(side, 1.0, false);
+        let m = array.len();
+        // 10 equations per sample point and component.
+        let rows = 10 * samples.len();
+        let mut table = MonomialTable::new(nm);
+        let mut design = Mat::<f64>::zeros(rows, nm);
+        let mut rhs = Mat::<f64>::zeros(rows, 3 * m);
+        for (s, u) in samples.iter().enumerate() {
+            table.fill(&exps, degree, *u, 2);
+            for (k, r) in table.rows.iter().enumerate() {
+                for q in 0..10 {
+                    design[(10 * s + q, k)] = r[q];
+                }
+            }
+            let p = u.map(|c| c * radius);
+            for (n, coil) in array.coils().iter().enumerate() {
+                let e = coil.expansion_per_ampere(p)?;
+                for i in 0..3 {
+                    let col = 3 * n + i;
+                    rhs[(10 * s, col)] = e.b[i];
+                    for j in 0..3 {
+                        rhs[(10 * s + 1 + j, col)] = radius * e.gradient[i][j];
+                    }
+                    for (q, (j, k)) in [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
+                        .into_iter()
+                        .enumerate()
+                    {
+                        rhs[(10 * s + 4 + q, col)] = radius * radius * e.second_gradient[i][j][k];
+                    }
+                }
+            }
+        }
+        let sol = design.col_piv_qr().solve_lstsq(&rhs);
+        let coefficients: Vec<Vec<f64>> = (0..m)
+            .map(|n| {
+                let mut c = vec![0.0; 3 * nm];
+                for i in 0..3 {
+                    for k in 0..nm {
+                        c[i * nm + k] = sol[(k, 3 * n + i)];
+                    }
+                }
+                c
+            })
+            .collect();
+        if coefficients.iter().flatten().any(|c| !c.is_finite()) {
+            return Err(LevitationError::Numerical {
+                context: "fitted coil field".into(),
+                reason: "the least-squares fit produced a non-finite coefficient".into(),
+            });
+        }
+        let mut out = Self {
+            degree,
+            radius,
+            exponents: exps,
+            coefficients,
+            error: FitError::default(),
+        };
+        out.error = out.check(array)?;
+        Ok(out)
+    }
+
+    /// Largest relative deviation from the exact expansion at check points
+    /// that are not fit samples (inside the ball and on its surface).
+    fn check(&self, array: &CoilArray) -> Result<FitError, LevitationError> {
+        let pts = ball_points(4, 0.97, true);
+        let mut table = MonomialTable::new(self.exponents.len());
+        let mut dev = [0.0_f64; 3];
+        let mut mag = [0.0_f64; 3];
+        for u in pts {
+            let p = u.map(|c| c * self.radius);
+            for (n, coil) in array.coils().iter().enumerate() {
+                let exact = coil.expansion_per_ampere(p)?;
+                let fit = self.coil_expansion_at(n, p, &mut table);
+                for i in 0..3 {
+                    dev[0] = dev[0].max((fit.b[i] - exact.b[i]).abs());
+                    mag[0] = mag[0].max(exact.b[i].abs());
+                    for j in 0..3 {
+                        dev[1] = dev[1].max((fit.gradient[i][j] - exact.gradient[i][j]).abs());
+                        mag[1] = mag[1].max(exact.gradient[i][j].abs());
+                        for k in 0..3 {
+                            let (f, e) =
+                                (fit.second_gradient[i][j][k], exact.second_gradient[i][j][k]);
+                            dev[2] = dev[2].max((f - e).abs());
+                            mag[2] = mag[2].max(e.abs());
+                        }
+                    }
+                }
+            }
+        }
+        let rel = |d: f64, m: f64| if m > 0.0 { d / m } else { d };
+        Ok(FitError {
+            b: rel(dev[0], mag[0]),
+            gradient: rel(dev[1], mag[1]),
+            second_gradient: rel(dev[2], mag[2]),
+        })
+    }
+
+    fn coil_expansion_at(
+        &self,
+        n: usize,
+        p: [f64; 3],
+        table: &mut MonomialTable,
+    ) -> FieldExpansion {
+        table.fill(&self.exponents, self.degree, p.map(|c| c / self.radius), 2);
+        expansion_from(&self.coefficients[n], table, self.radius, 2, None)
+    }
+
+    /// Polynomial degree.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+    /// Radius of the ball (m) in which the fit is valid.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+    /// Number of coils.
+    pub fn coils(&self) -> usize {
+        self.coefficients.len()
+    }
+    /// Number of monomials per component.
+    pub fn monomials(&self) -> usize {
+        self.exponents.len()
+    }
+    /// The measured fit error.
+    pub fn error(&self) -> FitError {
+        self.error
+    }
+
+    /// The fitted total expansion at `p` (m) for `currents` (A), with the
+    /// third derivatives `d^3 B_i / dx_j dx_k dx_l` (T/m^3). Errors: a wrong
+    /// current count or a non-finite current or point.
+    pub fn expansion(
+        &self,
+        p: [f64; 3],
+        currents: &[f64],
+    ) -> Result<(FieldExpansion, ThirdDerivatives), LevitationError> {
+        if currents.len() != self.coils() {
+            return Err(LevitationError::CurrentCountMismatch {
+                expected: self.coils(),
+                got: currents.len(),
+            });
+        }
+        if let Some(&bad) = currents.iter().find(|c| !c.is_finite()) {
+            return Err(LevitationError::NonFiniteCurrent {
+                owner: "fitted field".into(),
+                value: bad,
+            });
+        }
+        if !p.iter().all(|c| c.is_finite()) {
+            return Err(LevitationError::NonFinitePoint {
+                owner: "fitted field".into(),
+                point: p,
+            });
+        }
+        let mut combined = vec![0.0; 3 * self.monomials()];
+        self.combine(currents, &mut combined);
+        let mut table = MonomialTable::new(self.monomials());
+        let mut third = [[[[0.0; 3]; 3]; 3]; 3];
+        let e = self.expansion_at(&combined, p, &mut table, 3, Some(&mut third));
+        Ok((e, third))
+    }
+
+    /// `sum_n I_n c_n` into `out` (length `3 N`): the coefficients of the
+    /// total field for `currents`.
+    #[inline]
+    pub(crate) fn combine(&self, currents: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|x| *x = 0.0);
+        for (c, &i) in self.coefficients.iter().zip(currents) {
+            for (o, &v) in out.iter_mut().zip(c) {
+                *o += i * v;
+            }
+        }
+    }
+
+    /// The total expansion at `p` (m) from combined coefficients, with
+    /// derivatives up to `order` (1: B and `[dB]` only; 2: also `B_(ij)k`; 3:
+    /// also the third derivatives, written to `third` as
+    /// `third[i][j][k][l] = d^3 B_i / dx_j dx_k dx_l`).
+    #[inline]
+    pub(crate) fn expansion_at(
+        &self,
+        combined: &[f64],
+        p: [f64; 3],
+        table: &mut MonomialTable,
+        order: usize,
+        third: Option<&mut ThirdDerivatives>,
+    ) -> FieldExpansion {
+        table.fill(
+            &self.exponents,
+            self.degree,
+            p.map(|c| c / self.radius),
+            order,
+        );
+        expansion_from(combined, table, self.radius, order, third)
+    }
+}
+
+use super::wrench::ThirdDerivatives;
+
+/// Index of the sorted triple in the third-derivative columns (10..20).
+const TRIPLE: [[[usize; 3]; 3]; 3] = {
+    let mut t = [[[0usize; 3]; 3]; 3];
+    let list = [
+        [0, 0, 0],
+        [0, 0, 1],
+        [0, 0, 2],
+        [0, 1, 1],
+        [0, 1, 2],
+        [0, 2, 2],
+        [1, 1, 1],
+        [1, 1, 2],
+        [1, 2, 2],
+        [2, 2, 2],
+    ];
+    let mut j = 0;
+    while j < 3 {
+        let mut k = 0;
+        while k < 3 {
+            let mut l = 0;
+            while l < 3 {
+                let mut s = [j, k, l];
+                // sort three
+                if s[0] > s[1] {
+                    s = [s[1], s[0], s[2]];
+                }
+                if s[1] > s[2] {
+                    s = [s[0], s[2], s[1]];
+                }
+                if s[0] > s[1] {
+                    s = [s[1], s[0], s[2]];
+                }
+                let mut q = 0;
+                while q < 10 {
+                    if list[q][0] == s[0] && list[q][1] == s[1] && list[q][2] == s[2] {
+                        t[j][k][l] = 10 + q;
+                    }
+                    q += 1;
+                }
+                l += 1;
+            }
+            k += 1;
+        }
+        j += 1;
+    }
+    t
+};
+
+#[inline]
+fn expansion_from(
+    coef: &[f64],
+    table: &MonomialTable,
+    radius: f64,
+    order: usize,
+    mut third: Option<&mut ThirdDerivatives>,
+) -> FieldExpansion {
+    let nm = table.rows.len();
+    let mut e = FieldExpansion::zero();
+    let width = match order {
+        1 => 4,
+        2 => 10,
+        _ => 20,
+    };
+    for i in 0..3 {
+        let c = &coef[i * nm..(i + 1) * nm];
+        let mut acc = [0.0; 20];
+        for (&ck, row) in c.iter().zip(&table.rows) {
+            for q in 0..width {
+                acc[q] += ck * row[q];
+            }
+        }
+        e.b[i] = acc[0];
+        for j in 0..3 {
+            e.gradient[i][j] = acc[1 + j] / radius;
+        }
+        if order >= 2 {
+            let r2 = radius * radius;
+            let h = [
+                [acc[4], acc[5], acc[6]],
+                [acc[5], acc[7], acc[8]],
+                [acc[6], acc[8], acc[9]],
+            ];
+            for j in 0..3 {
+                for k in 0..3 {
+                    e.second_gradient[i][j][k] = h[j][k] / r2;
+                }
+            }
+        }
+        if order >= 3 {
+            if let Some(t) = third.as_deref_mut() {
+                let r3 = radius * radius * radius;
+                for j in 0..3 {
+                    for k in 0..3 {
+                        for l in 0..3 {
+                            t[i][j][k][l] = acc[TRIPLE[j][k][l]] / r3;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    e
+}
+
+/// Largest order of the local Taylor jet ([`LocalJet`]).
+pub const JET_ORDER: usize = 4;
+/// Monomials of total degree <= [`JET_ORDER`] in three variables.
+const JET_TERMS: usize = 35;
+/// The jet is re-centred when the point moves farther than this fraction of
+/// the fit radius from its centre (bounds the truncation error for fits of
+/// degree above [`JET_ORDER`]; see [`LocalJet`]).
+pub const JET_RECENTER: f64 = 0.05;
+
+/// The jet's monomials in the order of `exponents(JET_ORDER)` (by total
+/// degree), as a constant table.
+const JET_EXPS: [[usize; 3]; JET_TERMS] = {
+    let mut out = [[0usize; 3]; JET_TERMS];
+    let mut n = 0;
+    let mut total = 0;
+    while total <= JET_ORDER {
+        let mut a = total as isize;
+        while a >= 0 {
+            let mut b = (total - a as usize) as isize;
+            while b >= 0 {
+                out[n] = [a as usize, b as usize, total - a as usize - b as usize];
+                n += 1;
+                b -= 1;
+            }
+            a -= 1;
+        }
+        total += 1;
+    }
+    out
+};
+
+/// Derivative multi-indices of the 20 columns of [`MonomialTable`] rows.
+const COLUMNS: [[usize; 3]; 20] = [
+    [0, 0, 0],
+    [1, 0, 0],
+    [0, 1, 0],
+    [0, 0, 1],
+    [2, 0, 0],
+    [1, 1, 0],
+    [1, 0, 1],
+    [0, 2, 0],
+    [0, 1, 1],
+    [0, 0, 2],
+    [3, 0, 0],
+    [2, 1, 0],
+    [2, 0, 1],
+    [1, 2, 0],
+    [1, 1, 1],
+    [1, 0, 2],
+    [0, 3, 0],
+    [0, 2, 1],
+    [0, 1, 2],
+    [0, 0, 3],
+];
+
+/// One term of the Taylor shift of [`LocalJet::build`]: jet coefficient
+/// `beta` gets fitted coefficient `alpha` times `factor * u0^gamma`.
+#[derive(Debug, Clone, Copy)]
+struct ShiftTerm {
+    beta: usize,
+    alpha: usize,
+    gamma: usize,
+    factor: f64,
+}
+
+/// Number of jet monomials that a derivative column of order `k` needs
+/// (`|gamma| <= JET_ORDER - k`: the first entries of the degree-ordered list).
+const JET_LEN: [usize; 4] = [35, 20, 10, 4];
+/// The packed evaluation layout: four blocks, one per derivative order `k`
+/// (rows: component `i` times the columns of that order; `JET_LEN[k]`
+/// monomials), each stored monomial-major (`[gamma][row]`) so that one
+/// evaluation is a sequence of independent row-vector updates.
+/// Start of each block in the packed array (rows 3, 9, 18, 30, the first
+/// padded to 4 and the second to 10 for pairwise vector operations).
+const BLOCK_START: [usize; 4] = [0, 4 * 35, 4 * 35 + 10 * 20, 4 * 35 + 10 * 20 + 18 * 10];
+/// Length of the packed array.
+const JET_PACKED: usize = 4 * 35 + 10 * 20 + 18 * 10 + 30 * 4;
+
+/// Spreads the combined coefficients into one block of the packed layout:
+/// row `i * C + c` (component `i`, column `first + c`), monomial `g`.
+#[inline(always)]
+fn spread_block<const L: usize, const C: usize, const S: usize>(
+    packed: &mut [f64; JET_PACKED],
+    start: usize,
+    first: usize,
+    coef: &[f64; 144],
+    alpha: &[[u8; JET_TERMS]; 20],
+    factor: &[[f64; JET_TERMS]; 20],
+) {
+    let Some(block) = packed.get_mut(start..start + L * S) else {
+        return;
+    };
+    for (g, row) in block.chunks_exact_mut(S).enumerate() {
+        for c in 0..C {
+            let col = (first + c) % 20;
+            let (k, f) = (
+                usize::from(alpha[col][g % JET_TERMS]) & 63,
+                factor[col][g % JET_TERMS],
+            );
+            for i in 0..3 {
+                if let Some(r) = row.get_mut(i * C + c) {
+                    *r = coef[i * JET_TERMS + k] * f;
+                }
+            }
+        }
+    }
+}
+
+/// `acc[r] += sum_g block[g][r] mono[g]` over one block.
+#[inline(always)]
+fn block_update<const L: usize, const S: usize>(
+    packed: &[f64; JET_PACKED],
+    start: usize,
+    mono: &[f64; JET_TERMS],
+) -> [f64; S] {
+    let mut acc = [0.0; S];
+    for (g, &m) in mono.iter().take(L).enumerate() {
+        if let Some(row) = packed.get(start + g * S..start + (g + 1) * S) {
+            for (a, &v) in acc.iter_mut().zip(row) {
+                *a += v * m;
+            }
+        }
+    }
+    acc
+}
+
+/// The combined field about a centre `c` as its Taylor polynomial of order
+/// [`JET_ORDER`] in `w = p - c` (physical units), for the currents held over
+/// a controller sample. Every coil's fitted polynomial is re-expanded about
+/// the centre by an exact Taylor shift
+/// (`e_beta = sum_alpha c_alpha C(alpha, beta) u0^(alpha - beta)`) when the
+/// core has moved more than [`JET_RECENTER`] fit radii; at every sample the
+/// coil jets are combined with the new currents, and at every point of the
+/// sample interval the jet is evaluated: the 20 derivative
+/// columns of B (value, `[dB]`, `B_(ij)k`, third derivatives) per component
+/// as short dot products, about 600 multiply-adds, instead of the full fitted
+/// polynomial with its derivative table.
+///
+/// For fits of degree <= [`JET_ORDER`] the jet is the fitted polynomial
+/// itself (exact). For higher degrees it drops the shifted terms of degree 5
+/// and more; with the point kept within [`JET_RECENTER`] times the fit radius
+/// of the centre (re-centred otherwise) the dropped part of a derivative of
+/// order `j` is of relative size about `(|w| / rho)^(5 - j)` (`rho`: the
+/// distance over which the field varies, at least the fit radius): for the
+/// example array's degree-6 fit about 1e-10 (B), 1e-7 (`[dB]`), 2e-5
+/// (`B_(ij)k`) and 1e-3 (third derivatives, which only enter the finite-size
+/// force term), all below the accepted fit errors (unit tests).
+#[derive(Debug, Clone)]
+pub(crate) struct LocalJet {
+    center: [f64; 3],
+    /// Per coil, the physical Taylor coefficients per ampere about `center`
+    /// (component-major).
+    coil_coef: Vec<[f64; 3 * JET_TERMS]>,
+    /// The held currents (A).
+    currents: Vec<f64>,
+    /// The packed evaluation layout (see [`BLOCK_START`]): the coefficient
+    /// of `w^gamma` in derivative column `beta` of component `i`.
+    packed: Box<[f64; JET_PACKED]>,
+    /// For derivative column `beta` and jet monomial `gamma`: the jet
+    /// coefficient index of `beta + gamma` and the derivative factor
+    /// `(beta + gamma)! / gamma!` (the spread into the packed layout).
+    alpha: Box<[[u8; JET_TERMS]; 20]>,
+    factor: Box<[[f64; JET_TERMS]; 20]>,
+    /// The combined coefficients, component-major (`i * JET_TERMS + alpha`),
+    /// padded to 144 so that the spread's indices (`i < 3`, 6-bit `alpha`)
+    /// need no bounds checks.
+    coef: [f64; 144],
+    exps: Vec<[usize; 3]>,
+    shift: Vec<ShiftTerm>,
+    /// `u0^gamma` over the fit's monomials.
+    mono: Vec<f64>,
+    valid: bool,
+}
+
+fn falling(a: usize, b: usize) -> f64 {
+    // a! / (a - b)!
+    (a - b + 1..=a).map(|k| k as f64).product()
+}
+
+fn order_of(column: usize) -> usize {
+    match column {
+        0 => 0,
+        1..=3 => 1,
+        4..=9 => 2,
+        _ => 3,
+    }
+}
+
+impl LocalJet {
+    pub(crate) fn new(fit: &FittedField) -> Self {
+        let exps = exponents(JET_ORDER);
+        let index = |e: [usize; 3]| exps.iter().position(|x| *x == e);
+        let mut alpha_tab = Box::new([[0u8; JET_TERMS]; 20]);
+        let mut factor_tab = Box::new([[0.0; JET_TERMS]; 20]);
+        for (beta, b) in COLUMNS.iter().enumerate() {
+            for gamma in 0..JET_LEN[order_of(beta)] {
+                let g = exps[gamma];
+                let a = [b[0] + g[0], b[1] + g[1], b[2] + g[2]];
+                if let Some(alpha) = index(a) {
+                    alpha_tab[beta][gamma] = alpha as u8;
+                    factor_tab[beta][gamma] =
+                        falling(a[0], b[0]) * falling(a[1], b[1]) * falling(a[2], b[2]);
+                }
+            }
+        }
+        let fit_index = |e: [usize; 3]| fit.exponents.iter().position(|x| *x == e);
+        let binom = |a: usize, b: usize| falling(a, b) / falling(b, b);
+        let mut shift = Vec::new();
+        // Gamma-major order: consecutive terms feed different coefficients
+        // (no dependency chain on one accumulator).
+        for (gamma, g) in fit.exponents.iter().enumerate() {
+            for (beta, b) in exps.iter().enumerate() {
+                let a = [b[0] + g[0], b[1] + g[1], b[2] + g[2]];
+                if let Some(alpha) = fit_index(a) {
+                    shift.push(ShiftTerm {
+                        beta,
+                        alpha,
+                        gamma,
+                        factor: binom(a[0], b[0]) * binom(a[1], b[1]) * binom(a[2], b[2]),
+                    });
+                }
+            }
+        }
+        Self {
+            center: [0.0; 3],
+            coil_coef: vec![[0.0; 3 * JET_TERMS]; fit.coils()],
+            currents: vec![0.0; fit.coils()],
+            packed: Box::new([0.0; JET_PACKED]),
+            alpha: alpha_tab,
+            factor: factor_tab,
+            coef: [0.0; 144],
+            exps,
+            shift,
+            mono: vec![0.0; fit.exponents.len()],
+            valid: false,
+        }
+    }
+
+    /// Re-centres the jet at `center` (m): the exact Taylor coefficients of
+    /// every coil's fitted polynomial about `center` up to [`JET_ORDER`]
+    /// (normalized coordinates, binomials per axis), scaled to physical
+    /// units. Then combines them with the held currents.
+    pub(crate) fn recenter(&mut self, fit: &FittedField, center: [f64; 3]) {
+        let nm = fit.exponents.len();
+        let u0 = center.map(|c| c / fit.radius);
+        let mut pw = [[1.0; MAX_FIT_DEGREE + 1]; 3];
+        for c in 0..3 {
+            for k in 1..=fit.degree {
+                pw[c][k] = pw[c][k - 1] * u0[c];
+            }
+        }
+        for (m, e) in self.mono.iter_mut().zip(&fit.exponents) {
+            *m = pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
+        }
+        let mut scale = [1.0; JET_ORDER + 1];
+        for k in 1..=JET_ORDER {
+            scale[k] = scale[k - 1] / fit.radius;
+        }
+        for (out, c) in self.coil_coef.iter_mut().zip(&fit.coefficients) {
+            let mut coef = [[0.0; JET_TERMS]; 3];
+            let (c0, rest) = c.split_at(nm);
+            let (c1, c2) = rest.split_at(nm);
+            for p in &self.shift {
+                let f = p.factor * self.mono[p.gamma];
+                coef[0][p.beta] += c0[p.alpha] * f;
+                coef[1][p.beta] += c1[p.alpha] * f;
+                coef[2][p.beta] += c2[p.alpha] * f;
+            }
+            for (k, e) in self.exps.iter().enumerate() {
+                let s = scale[e[0] + e[1] + e[2]];
+                for i in 0..3 {
+                    out[i * JET_TERMS + k] = coef[i][k] * s;
+                }
+            }
+        }
+        self.center = center;
+        self.valid = true;
+        self.combine();
+    }
+
+    /// Holds `currents` (A) from now on: re-centres at `center` (m) if the
+    /// jet is stale or `center` is beyond [`JET_RECENTER`] fit radii, and
+    /// combines the coil coefficients with the currents (about 1400 flops
+    /// for eight coils).
+    pub(crate) fn set_currents(&mut self, fit: &FittedField, currents: &[f64], center: [f64; 3]) {
+        self.currents.copy_from_slice(currents);
+        if self.needs_recenter(fit, center) {
+            self.recenter(fit, center);
+        } else {
+            self.combine();
+        }
+    }
+
+    fn needs_recenter(&self, fit: &FittedField, p: [f64; 3]) -> bool {
+        let lim = JET_RECENTER * fit.radius;
+        let d2: f64 = (0..3).map(|c| (p[c] - self.center[c]).powi(2)).sum();
+        !self.valid || d2 > lim * lim
+    }
+
+    /// The combined coefficients spread into the dot-product layout.
+    fn combine(&mut self) {
+        let mut coef = [0.0; 3 * JET_TERMS];
+        for (c, &i) in self.coil_coef.iter().zip(&self.currents) {
+            for (o, &v) in coef.iter_mut().zip(c) {
+                *o += i * v;
+            }
+        }
+        self.coef[..3 * JET_TERMS].copy_from_slice(&coef);
+        let padded = &self.coef;
+        let (a, f, p) = (&*self.alpha, &*self.factor, &mut *self.packed);
+        spread_block::<35, 1, 4>(p, BLOCK_START[0], 0, padded, a, f);
+        spread_block::<20, 3, 10>(p, BLOCK_START[1], 1, padded, a, f);
+        spread_block::<10, 6, 18>(p, BLOCK_START[2], 4, padded, a, f);
+        spread_block::<4, 10, 30>(p, BLOCK_START[3], 10, padded, a, f);
+    }
+
+    /// The 20 derivative columns per component (the layout of
+    /// [`MonomialTable`] rows, physical units) at `p` (m), re-centring the
+    /// jet first when `p` is farther than [`JET_RECENTER`] fit radii from its
+    /// centre (or the jet is stale).
+    pub(crate) fn columns_at(&mut self, fit: &FittedField, p: [f64; 3]) -> [[f64; 20]; 3] {
+        if self.needs_recenter(fit, p) {
+            self.recenter(fit, p);
+        }
+        let w = [
+            p[0] - self.center[0],
+            p[1] - self.center[1],
+            p[2] - self.center[2],
+        ];
+        let mut pw = [[1.0; JET_ORDER + 1]; 3];
+        for c in 0..3 {
+            for k in 1..=JET_ORDER {
+                pw[c][k] = pw[c][k - 1] * w[c];
+            }
+        }
+        let mut mono = [0.0; JET_TERMS];
+        for (m, e) in mono.iter_mut().zip(&JET_EXPS) {
+            *m = pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
+        }
+        let p = &*self.packed;
+        let b0 = block_update::<35, 4>(p, BLOCK_START[0], &mono);
+        let b1 = block_update::<20, 10>(p, BLOCK_START[1], &mono);
+        let b2 = block_update::<10, 18>(p, BLOCK_START[2], &mono);
+        let b3 = block_update::<4, 30>(p, BLOCK_START[3], &mono);
+        let mut acc = [[0.0; 20]; 3];
+        for (i, a) in acc.iter_mut().enumerate() {
+            a[0] = b0[i];
+            a[1..4].copy_from_slice(&b1[3 * i..3 * i + 3]);
+            a[4..10].copy_from_slice(&b2[6 * i..6 * i + 6]);
+            a[10..20].copy_from_slice(&b3[10 * i..10 * i + 10]);
+        }
+        acc
+    }
+
+    /// [`Self::columns_at`] as an expansion with the third derivatives.
+    #[cfg(test)]
+    pub(crate) fn expansion_at(
+        &mut self,
+        fit: &FittedField,
+        p: [f64; 3],
+        third: Option<&mut ThirdDerivatives>,
+    ) -> FieldExpansion {
+        let acc = self.columns_at(fit, p);
+        expansion_from_columns(&acc, 1.0, 3, third)
+    }
+}
+
+/// Assembles the expansion from the 20 derivative columns per component
+/// (in units of `1/radius^order`).
+#[cfg(test)]
+#[inline]
+fn expansion_from_columns(
+    acc: &[[f64; 20]; 3],
+    radius: f64,
+    order: usize,
+    mut third: Option<&mut ThirdDerivatives>,
+) -> FieldExpansion {
+    let mut e = FieldExpansion::zero();
+    for i in 0..3 {
+        let acc = &acc[i];
+        e.b[i] = acc[0];
+        for j in 0..3 {
+            e.gradient[i][j] = acc[1 + j] / radius;
+        }
+        if order >= 2 {
+            let r2 = radius * radius;
+            let h = [
+                [acc[4], acc[5], acc[6]],
+                [acc[5], acc[7], acc[8]],
+                [acc[6], acc[8], acc[9]],
+            ];
+            for j in 0..3 {
+                for k in 0..3 {
+                    e.second_gradient[i][j][k] = h[j][k] / r2;
+                }
+            }
+        }
+        if order >= 3 {
+            if let Some(t) = third.as_deref_mut() {
+                let r3 = radius * radius * radius;
+                for j in 0..3 {
+                    for k in 0..3 {
+                        for l in 0..3 {
+                            t[i][j][k][l] = acc[TRIPLE[j][k][l]] / r3;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    e
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, reason = "test")]
+    use super::*;
+
+    /// Largest deviation of the jet from the full fitted polynomial over
+    /// points at up to [`JET_RECENTER`] fit radii from the jet's centre,
+    /// relative to the largest magnitude, for B, `[dB]`, `B_(ij)k` and the
+    /// third derivatives.
+    fn jet_errors(degree: usize) -> [f64; 4] {
+        let array = CoilArray::lgmss_eight_coil(0.10).unwrap();
+        let fit = FittedField::new(&array, degree, 0.02).unwrap();
+        let currents: Vec<f64> = (0..fit.coils())
+            .map(|n| 3.0 + 10.0 * (0.7 * n as f64).sin())
+            .collect();
+        let mut combined = vec![0.0; 3 * fit.monomials()];
+        fit.combine(&currents, &mut combined);
+        let mut jet = LocalJet::new(&fit);
+        let center = [0.004, -0.003, 0.005];
+        jet.set_currents(&fit, &currents, center);
+        let mut table = MonomialTable::new(fit.monomials());
+        let (mut dev, mut mag) = ([0.0_f64; 4], [0.0_f64; 4]);
+        for k in 0..40 {
+            let (a, b) = (0.9 * k as f64, 2.3 * k as f64);
+            let rho = JET_RECENTER * fit.radius() * (0.25 + 0.75 * ((k % 4) as f64 / 3.0));
+            let dir = [a.cos() * b.sin(), a.sin() * b.sin(), b.cos()];
+            let p = [0, 1, 2].map(|c| center[c] + 0.999 * rho * dir[c]);
+            let mut t_jet = [[[[0.0; 3]; 3]; 3]; 3];
+            let mut t_fit = [[[[0.0; 3]; 3]; 3]; 3];
+            let e_jet = jet.expansion_at(&fit, p, Some(&mut t_jet));
+            let e_fit = fit.expansion_at(&combined, p, &mut table, 3, Some(&mut t_fit));
+            for i in 0..3 {
+                dev[0] = dev[0].max((e_jet.b[i] - e_fit.b[i]).abs());
+                mag[0] = mag[0].max(e_fit.b[i].abs());
+                for j in 0..3 {
+                    dev[1] = dev[1].max((e_jet.gradient[i][j] - e_fit.gradient[i][j]).abs());
+                    mag[1] = mag[1].max(e_fit.gradient[i][j].abs());
+                    for l in 0..3 {
+                        let (x, y) = (
+                            e_jet.second_gradient[i][j][l],
+                            e_fit.second_gradient[i][j][l],
+                        );
+                        dev[2] = dev[2].max((x - y).abs());
+                        mag[2] = mag[2].max(y.abs());
+                        for n in 0..3 {
+                            dev[3] = dev[3].max((t_jet[i][j][l][n] - t_fit[i][j][l][n]).abs());
+                            mag[3] = mag[3].max(t_fit[i][j][l][n].abs());
+                        }
+                    }
+                }
+            }
+        }
+        assert!(!jet.needs_recenter(&fit, center));
+        [0, 1, 2, 3].map(|q| dev[q] / mag[q])
+    }
+
+    /// The constant monomial table is the generated one.
+    #[test]
+    fn jet_monomial_table_matches_the_generated_order() {
+        assert_eq!(JET_EXPS.to_vec(), exponents(JET_ORDER));
+    }
+
+    /// A degree-4 fit is its own jet: the Taylor shift is exact (1e-12
+    /// relative, rounding of the shift).
+    #[test]
+    fn jet_of_a_quartic_fit_is_exact() {
+        let e = jet_errors(4);
+        println!("{e:?}");
+        assert!(e.iter().all(|&x| x < 1e-12), "{e:?}");
+    }
+
+    /// A degree-6 fit over 20 mm: the dropped terms of degree 5 and 6 cost
+    /// less than 1e-9 (B), 1e-6 (`[dB]`), 2e-4 (`B_(ij)k`) and 5e-3 (third
+    /// derivatives, which enter only the finite-size force term of about 6 %
+    /// of the force) relative, within the jet radius (measured about 1e-10,
+    /// 7e-8, 2e-5, 7e-4); all below the accepted fit errors.
+    #[test]
+    fn jet_of_a_sextic_fit_is_close() {
+        let e = jet_errors(6);
+        println!("{e:?}");
+        assert!(
+            e[0] < 1e-9 && e[1] < 1e-6 && e[2] < 2e-4 && e[3] < 5e-3,
+            "{e:?}"
+        );
+    }
+}

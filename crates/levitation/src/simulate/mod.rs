@@ -1,0 +1,994 @@
+//! Nonlinear 6-DOF simulation of the levitated core (no small-angle
+//! assumptions): rigid-body dynamics with a unit quaternion, the magnetic
+//! wrench at the actual pose from the coil currents (second-order expansion or
+//! volume integration), the LQR loop with equilibrium-current feed-forward and
+//! gain scheduling over the commanded yaw, current saturation, and adaptive or
+//! fixed-step Runge-Kutta or linearly implicit Rosenbrock integration; or a
+//! digital controller (discrete LQR of the zero-order-hold model, currents
+//! held between samples, RK4 between the sampling instants).
+//!
+//! * [`dynamics`]: the 13-element state and the equations of motion,
+//! * [`wrench`]: the force and torque models and their derivation,
+//! * [`field`]: the fitted coil fields that make an evaluation cheap,
+//! * [`integrator`]: Dormand-Prince 5(4), RK4 and the Rosenbrock-W ROS2,
+//! * [`scenario`]: `release`, `step`, `yaw360` and custom cases.
+//!
+//! Build a [`Simulator`] once per system and options (it fits the fields),
+//! then [`Simulator::run`] scenarios; [`simulate`] does both.
+#![allow(
+    clippy::needless_range_loop,
+    reason = "index loops mirror the tensor and Runge-Kutta notation"
+)]
+
+pub mod controller;
+pub mod dynamics;
+pub mod field;
+pub mod integrator;
+pub mod scenario;
+pub mod wrench;
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::LqrWeights;
+use crate::error::LevitationError;
+use crate::field::FieldExpansion;
+use crate::linear_model::{CurrentWeighting, Rotation, Suspension, Wrench, euler_321, mat3_mul};
+use crate::volume::{CorePose, VolumeQuadrature, volume_wrench};
+
+use controller::GainTable;
+use dynamics::{
+    STATE_LEN, euler_321_angles, normalized, quaternion_to_rotation, rotation_angle,
+    rotation_to_quaternion, state_derivative, transpose,
+};
+use field::{FittedField, LocalJet, MonomialTable};
+use integrator::{
+    IntegrationStats, Integrator, OdeSystem, SampledSystem, integrate, integrate_sampled,
+};
+use scenario::Scenario;
+use wrench::{
+    VolumeNodes, exact_expansion, expansion_wrench, expansion_wrench_columns, volume_wrench_with,
+};
+
+/// Largest accepted relative fit error of B for [`FieldEvaluation::Fitted`].
+pub const MAX_FIT_ERROR_B: f64 = 1e-3;
+/// Largest accepted relative fit error of `[dB]` for [`FieldEvaluation::Fitted`].
+pub const MAX_FIT_ERROR_GRADIENT: f64 = 1e-2;
+
+/// Default controller sample time of [`SimulationOptions::digital`] (s):
+/// 1 kHz, about 30 times the fastest open-loop pole of the example
+/// configuration (190 1/s, 30 Hz), inside the spec's rule of at least five
+/// times the highest significant frequency (notes, chapter 7).
+pub const DEFAULT_SAMPLE_TIME: f64 = 1e-3;
+
+/// How the magnetic force and torque are computed (see [`wrench`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ForceModel {
+    /// The second-order field expansion about the centroid, at any pose.
+    Expansion,
+    /// Volume integration of the magnetization with the given quadrature.
+    Volume(VolumeQuadrature),
+}
+
+impl ForceModel {
+    /// The volume model with a quadrature sized for simulation: 4 x 3 x 8
+    /// nodes, exact for the polynomial fields of degree up to 7 along the axis.
+    pub fn volume() -> Self {
+        Self::Volume(VolumeQuadrature {
+            axial: 4,
+            radial: 3,
+            azimuthal: 8,
+        })
+    }
+}
+
+/// How the coil fields are evaluated at the moving core.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum FieldEvaluation {
+    /// The exact field of every coil (winding quadrature and automatic
+    /// differentiation) at every evaluation: the reference, slow.
+    Exact,
+    /// Polynomials of this total degree fitted to the exact fields in a ball
+    /// that covers every point the force model needs (see [`field`]).
+    Fitted {
+        /// Total degree (2..=10).
+        degree: usize,
+    },
+}
+
+/// What sets the coil currents.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ControlMode {
+    /// LQR with feed-forward and gain scheduling (see [`controller`]),
+    /// evaluated continuously (at every right-hand-side evaluation).
+    Lqr,
+    /// A digital controller: the same law sampled every `sample_time` with
+    /// the discrete LQR gains of the zero-order-hold model, the currents held
+    /// constant (and saturated) between samples. The plant is integrated by
+    /// RK4 with `substeps` steps per sample; [`SimulationOptions::integrator`]
+    /// is not used in this mode.
+    DigitalLqr {
+        /// Controller sample time `T_s` (s, > 0).
+        sample_time: f64,
+        /// RK4 steps per sample interval (>= 1).
+        substeps: usize,
+    },
+    /// All currents zero (free motion under gravity and disturbances).
+    Off,
+}
+
+/// Options of a simulation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationOptions {
+    /// Force model.
+    pub force_model: ForceModel,
+    /// Field evaluation.
+    pub field: FieldEvaluation,
+    /// Integrator of the continuous modes ([`ControlMode::Lqr`],
+    /// [`ControlMode::Off`]); the digital mode integrates by RK4 between its
+    /// sampling instants.
+    pub integrator: Integrator,
+    /// Output sample interval (s).
+    pub sample_interval: f64,
+    /// Current law.
+    pub control: ControlMode,
+    /// LQR weights (eq. 30 state order).
+    pub weights: LqrWeights,
+    /// Choice of the equilibrium currents.
+    pub weighting: CurrentWeighting,
+    /// Yaw grid of the gain table (rad).
+    pub gain_step: f64,
+    /// Feed-forward of the yaw torque `I_z psi''` of the commanded path.
+    pub yaw_feedforward: bool,
+    /// Include the finite-size (third-derivative) term of the force in the
+    /// expansion model (see [`wrench`]); only the fitted fields provide it.
+    pub force_second_moment: bool,
+    /// Largest allowed distance of the centroid from the origin (m); the run
+    /// stops with an error beyond it.
+    pub max_excursion: f64,
+    /// Settling band for the position error about its final value (m).
+    pub settle_position: f64,
+    /// Settling band for the attitude error about its final value (rad).
+    pub settle_angle: f64,
+}
+
+impl SimulationOptions {
+    /// Defaults with the given LQR weights: expansion model with the
+    /// finite-size force term, fitted fields of degree 6, Dormand-Prince
+    /// (`rtol 1e-6`, `atol 1e-9`), 1 ms samples, minimum-norm currents, a
+    /// 2-degree gain table, yaw feed-forward on, 20 mm allowed excursion,
+    /// settling bands 0.1 mm and 0.1 degree.
+    pub fn new(weights: LqrWeights) -> Self {
+        Self {
+            force_model: ForceModel::Expansion,
+            field: FieldEvaluation::Fitted { degree: 6 },
+            integrator: Integrator::default(),
+            sample_interval: 1e-3,
+            control: ControlMode::Lqr,
+            weights,
+            weighting: CurrentWeighting::MinimumNorm,
+            gain_step: 2f64.to_radians(),
+            yaw_feedforward: true,
+            force_second_moment: true,
+            max_excursion: 0.02,
+            settle_position: 1e-4,
+            settle_angle: 0.1f64.to_radians(),
+        }
+    }
+
+    /// As [`Self::new`] with the volume model ([`ForceModel::volume`]) and
+    /// the field fitted with degree 10 over the core's reach plus a 10 mm
+    /// allowed excursion (the fit must cover every point of the core).
+    pub fn volume(weights: LqrWeights) -> Self {
+        Self {
+            force_model: ForceModel::volume(),
+            field: FieldEvaluation::Fitted { degree: 10 },
+            max_excursion: 0.01,
+            ..Self::new(weights)
+        }
+    }
+
+    /// As [`Self::new`] with a digital controller
+    /// ([`ControlMode::DigitalLqr`]): sample time [`DEFAULT_SAMPLE_TIME`]
+    /// (1 ms), one RK4 step per sample. With the expansion model the held
+    /// field is evaluated from a local Taylor jet ([`field::LocalJet`]).
+    pub fn digital(weights: LqrWeights) -> Self {
+        Self {
+            control: ControlMode::DigitalLqr {
+                sample_time: DEFAULT_SAMPLE_TIME,
+                substeps: 1,
+            },
+            ..Self::new(weights)
+        }
+    }
+
+    fn validate(&self) -> Result<(), LevitationError> {
+        let check = |parameter, value: f64, valid| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(LevitationError::InvalidParameter {
+                    owner: "simulation options".into(),
+                    parameter,
+                    value,
+                    valid,
+                })
+            }
+        };
+        check(
+            "sample_interval",
+            self.sample_interval,
+            "the sample interval must be finite and > 0 s",
+        )?;
+        check(
+            "gain_step",
+            self.gain_step,
+            "the gain-table step must be finite and > 0 rad",
+        )?;
+        check(
+            "max_excursion",
+            self.max_excursion,
+            "the allowed excursion must be finite and > 0 m",
+        )?;
+        check(
+            "settle_position",
+            self.settle_position,
+            "the settling band must be finite and > 0 m",
+        )?;
+        check(
+            "settle_angle",
+            self.settle_angle,
+            "the settling band must be finite and > 0 rad",
+        )?;
+        if let ControlMode::DigitalLqr {
+            sample_time,
+            substeps,
+        } = self.control
+        {
+            check(
+                "sample_time",
+                sample_time,
+                "the controller sample time must be finite and > 0 s",
+            )?;
+            if substeps == 0 {
+                return Err(LevitationError::InvalidParameter {
+                    owner: "simulation options".into(),
+                    parameter: "substeps",
+                    value: 0.0,
+                    valid: "the digital mode needs at least one RK4 step per sample",
+                });
+            }
+        }
+        self.integrator.validate()
+    }
+}
+
+/// One output sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationSample {
+    /// Time (s).
+    pub time: f64,
+    /// The state (see [`dynamics`]): position, velocity, quaternion, body rate.
+    pub state: [f64; STATE_LEN],
+    /// 3-2-1 Euler angles of `[T_m]` (rad).
+    pub angles: [f64; 3],
+    /// Commanded yaw (rad).
+    pub commanded_yaw: f64,
+    /// Attitude error: 3-2-1 angles of `[T_m] Tz(psi)^T` (rad).
+    pub attitude_error: [f64; 3],
+    /// Coil currents (A), after saturation.
+    pub currents: Vec<f64>,
+    /// The magnetic wrench (body axes).
+    pub wrench: Wrench,
+}
+
+/// Summary of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationMetrics {
+    /// Largest distance of the centroid from the commanded position (m).
+    pub max_position_error: f64,
+    /// Largest rotation angle between the attitude and the commanded one (rad).
+    pub max_attitude_error: f64,
+    /// Largest `|I_n| / I_max,n` over the samples.
+    pub max_current_ratio: f64,
+    /// True when some current sat at its limit.
+    pub saturated: bool,
+    /// Position error at the end (m).
+    pub final_position_error: f64,
+    /// Attitude error at the end (rad).
+    pub final_attitude_error: f64,
+    /// From this time on (s), every pose error stays within the settling
+    /// bands of its final value.
+    pub settling_time: Option<f64>,
+    /// True when the settling time is at most 80 % of the duration (the
+    /// errors held still over at least the last fifth of the run).
+    pub settled: bool,
+}
+
+/// The result of [`Simulator::run`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulationResult {
+    /// Scenario name.
+    pub scenario: String,
+    /// Coil names, in current order.
+    pub coil_names: Vec<String>,
+    /// Current limits (A).
+    pub current_limits: Vec<f64>,
+    /// The samples, at the sample interval.
+    pub samples: Vec<SimulationSample>,
+    /// Summary metrics.
+    pub metrics: SimulationMetrics,
+    /// Integration counters.
+    pub stats: IntegrationStats,
+    /// Measured fit error of the fitted fields, if used.
+    pub fit_error: Option<field::FitError>,
+}
+
+/// A system prepared for simulation: fitted fields and quadrature nodes,
+/// and the gain tables designed by earlier runs (reused by later runs whose
+/// commanded yaw stays within a cached table).
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    system: Suspension,
+    options: SimulationOptions,
+    fitted: Option<FittedField>,
+    nodes: Option<VolumeNodes>,
+    reach: f64,
+    /// Template of the local field jet (digital mode, expansion model).
+    jet: Option<LocalJet>,
+    tables: TableCache,
+}
+
+/// Gain tables of earlier runs (same options, so the same grid and design).
+#[derive(Debug, Default)]
+struct TableCache(std::sync::Mutex<Vec<std::sync::Arc<GainTable>>>);
+
+impl Clone for TableCache {
+    fn clone(&self) -> Self {
+        let tables = self.0.lock().map(|v| v.clone()).unwrap_or_default();
+        Self(std::sync::Mutex::new(tables))
+    }
+}
+
+impl TableCache {
+    fn find(&self, yaw_min: f64, yaw_max: f64, step: f64) -> Option<std::sync::Arc<GainTable>> {
+        let tables = self.0.lock().ok()?;
+        tables
+            .iter()
+            .find(|t| t.unstable_at.is_none() && t.covers(yaw_min, yaw_max, step))
+            .cloned()
+    }
+
+    fn insert(&self, table: std::sync::Arc<GainTable>) {
+        if let Ok(mut tables) = self.0.lock() {
+            tables.push(table);
+        }
+    }
+}
+
+impl Simulator {
+    /// Validates the options and fits the fields (O(m P) exact expansions).
+    /// Errors: invalid options, and a fit less accurate than
+    /// [`MAX_FIT_ERROR_B`] / [`MAX_FIT_ERROR_GRADIENT`] (the ball reaches too
+    /// close to a winding for the degree).
+    pub fn new(system: &Suspension, options: &SimulationOptions) -> Result<Self, LevitationError> {
+        options.validate()?;
+        let core = system.core();
+        let reach = (0.25 * core.length() * core.length() + core.radius() * core.radius()).sqrt();
+        let nodes = match &options.force_model {
+            ForceModel::Volume(q) => Some(VolumeNodes::new(core, q)?),
+            ForceModel::Expansion => None,
+        };
+        let fitted = match options.field {
+            FieldEvaluation::Exact => None,
+            FieldEvaluation::Fitted { degree } => {
+                let extent = match options.force_model {
+                    ForceModel::Expansion => options.max_excursion,
+                    ForceModel::Volume(_) => options.max_excursion + reach,
+                };
+                let fit = FittedField::new(system.array(), degree, 1.02 * extent)?;
+                let err = fit.error();
+                if !(err.b <= MAX_FIT_ERROR_B && err.gradient <= MAX_FIT_ERROR_GRADIENT) {
+                    return Err(LevitationError::Numerical {
+                        context: "fitted coil fields of the simulation".into(),
+                        reason: format!(
+                            "a degree-{degree} fit over a ball of radius {} m misses the exact field by {:e} (B) and {:e} (gradients) relative, more than the accepted {MAX_FIT_ERROR_B:e} and {MAX_FIT_ERROR_GRADIENT:e}; lower max_excursion, raise the degree or use the exact field",
+                            fit.radius(),
+                            err.b,
+                            err.gradient
+                        ),
+                    });
+                }
+                Some(fit)
+            }
+        };
+        let jet = match (&options.force_model, &fitted, options.control) {
+            (ForceModel::Expansion, Some(f), ControlMode::DigitalLqr { .. }) => {
+                Some(LocalJet::new(f))
+            }
+            _ => None,
+        };
+        Ok(Self {
+            system: system.clone(),
+            options: options.clone(),
+            fitted,
+            nodes,
+            reach,
+            jet,
+            tables: TableCache::default(),
+        })
+    }
+
+    /// The fitted fields, if used.
+    pub fn fitted_field(&self) -> Option<&FittedField> {
+        self.fitted.as_ref()
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SimulationOptions {
+        &self.options
+    }
+
+    /// Runs `scenario`; `progress` receives the completed fraction (0..=1)
+    /// after every step. Errors: bad scenario, a gain-table design failure,
+    /// the core leaving the allowed region (naming time and position), or a
+    /// field evaluation failure.
+    pub fn run(
+        &self,
+        scenario: &Scenario,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<SimulationResult, LevitationError> {
+        scenario.validate()?;
+        let system = &self.system;
+        let m = system.array().len();
+        let sample_time = match self.options.control {
+            ControlMode::DigitalLqr { sample_time, .. } => Some(sample_time),
+            _ => None,
+        };
+        let table = match self.options.control {
+            ControlMode::Lqr | ControlMode::DigitalLqr { .. } => {
+                let (lo, hi) = scenario.command.yaw_range();
+                let step = self.options.gain_step;
+                let t = match self.tables.find(lo, hi, step) {
+                    Some(t) => t,
+                    None => {
+                        let t = std::sync::Arc::new(GainTable::new(
+                            system,
+                            &self.options.weights,
+                            &self.options.weighting,
+                            step,
+                            lo,
+                            hi,
+                            sample_time,
+                        )?);
+                        self.tables.insert(t.clone());
+                        t
+                    }
+                };
+                if let Some(yaw) = t.unstable_at {
+                    return Err(LevitationError::Numerical {
+                        context: "gain table of the simulation".into(),
+                        reason: format!(
+                            "the LQR closed loop at yaw {} deg is not stable",
+                            yaw.to_degrees()
+                        ),
+                    });
+                }
+                Some(t)
+            }
+            ControlMode::Off => None,
+        };
+        let (psi0, _, _) = scenario.command.at(0.0);
+        let mut a0 = scenario.initial_angles;
+        a0[2] += psi0;
+        let r0 = transpose(&euler_321(a0));
+        let q0 = rotation_to_quaternion(&r0);
+        let mut y0 = [0.0; STATE_LEN];
+        y0[..3].copy_from_slice(&scenario.initial_position);
+        y0[3..6].copy_from_slice(&scenario.initial_velocity);
+        y0[6..10].copy_from_slice(&q0);
+        y0[10..13].copy_from_slice(&scenario.initial_rate);
+        let nm = self.fitted.as_ref().map_or(0, FittedField::monomials);
+        let mut model = Model {
+            sim: self,
+            scenario,
+            table: table.as_deref(),
+            currents: vec![0.0; m],
+            limits: system.array().current_limits(),
+            equilibrium: vec![0.0; m],
+            torque_z: vec![0.0; m],
+            gain: vec![0.0; 12 * m],
+            combined: vec![0.0; 3 * nm],
+            monomials: MonomialTable::new(nm),
+            third: [[[[0.0; 3]; 3]; 3]; 3],
+            last_wrench: Wrench::default(),
+            jacobian_at: None,
+            held: sample_time.is_some(),
+            jet: self.jet.clone(),
+        };
+        let mut samples: Vec<SimulationSample> = Vec::new();
+        let duration = scenario.duration;
+        let mut record = |t: f64, y: &[f64; STATE_LEN], model: &mut Model| {
+            let (r, psi, err) = model.evaluate(t, y)?;
+            let tm = transpose(&r);
+            samples.push(SimulationSample {
+                time: t,
+                state: *y,
+                angles: euler_321_angles(&tm),
+                commanded_yaw: psi,
+                attitude_error: err,
+                currents: model.currents.clone(),
+                wrench: model.last_wrench,
+            });
+            Ok(())
+        };
+        let stats = match self.options.control {
+            ControlMode::DigitalLqr {
+                sample_time,
+                substeps,
+            } => integrate_sampled(
+                &mut model,
+                0.0,
+                y0,
+                duration,
+                sample_time,
+                substeps,
+                self.options.sample_interval,
+                &mut record,
+                &mut |t| progress((t / duration).clamp(0.0, 1.0)),
+            )?,
+            _ => integrate(
+                &self.options.integrator,
+                &mut model,
+                0.0,
+                y0,
+                duration,
+                self.options.sample_interval,
+                &mut record,
+                &mut |t| progress((t / duration).clamp(0.0, 1.0)),
+            )?,
+        };
+        let metrics = metrics(&samples, &model.limits, &self.options, duration);
+        Ok(SimulationResult {
+            scenario: scenario.name.clone(),
+            coil_names: system
+                .array()
+                .coils()
+                .iter()
+                .map(|c| c.name().to_string())
+                .collect(),
+            current_limits: model.limits.clone(),
+            samples,
+            metrics,
+            stats,
+            fit_error: self.fitted.as_ref().map(FittedField::error),
+        })
+    }
+}
+
+/// [`Simulator::new`] then [`Simulator::run`] without progress reports.
+pub fn simulate(
+    system: &Suspension,
+    scenario: &Scenario,
+    options: &SimulationOptions,
+) -> Result<SimulationResult, LevitationError> {
+    Simulator::new(system, options)?.run(scenario, &mut |_| {})
+}
+
+/// The right-hand side with its work buffers.
+struct Model<'a> {
+    sim: &'a Simulator,
+    scenario: &'a Scenario,
+    table: Option<&'a GainTable>,
+    currents: Vec<f64>,
+    limits: Vec<f64>,
+    equilibrium: Vec<f64>,
+    torque_z: Vec<f64>,
+    gain: Vec<f64>,
+    combined: Vec<f64>,
+    monomials: MonomialTable,
+    third: wrench::ThirdDerivatives,
+    last_wrench: Wrench,
+    /// Commanded yaw and quaternion of the last Rosenbrock Jacobian.
+    jacobian_at: Option<(f64, [f64; 4])>,
+    /// Digital mode: the currents (and the fitted field's coefficients
+    /// combined with them) are set only by [`SampledSystem::sample`] and held
+    /// by every other evaluation.
+    held: bool,
+    /// Digital mode with the expansion model: the held field about the
+    /// sample's centroid (see [`field::LocalJet`]).
+    jet: Option<LocalJet>,
+}
+
+/// The Rosenbrock Jacobian is rebuilt when the commanded yaw has moved more
+/// than this (rad) since the last one ...
+const JACOBIAN_YAW_CHANGE: f64 = 1e-3;
+/// ... or a quaternion component more than this.
+const JACOBIAN_QUATERNION_CHANGE: f64 = 1e-3;
+
+impl Model<'_> {
+    /// Currents and wrench at `(t, y)`; returns the attitude `R`, the
+    /// commanded yaw and the attitude error angles.
+    fn evaluate(
+        &mut self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+    ) -> Result<(Rotation, f64, [f64; 3]), LevitationError> {
+        let q = [y[6], y[7], y[8], y[9]];
+        let r = quaternion_to_rotation(q);
+        let tm = transpose(&r);
+        let (psi, rate, acc) = self.scenario.command.at(t);
+        let tz = euler_321([0.0, 0.0, psi]);
+        let e = mat3_mul(&tm, &transpose(&tz));
+        let theta = euler_321_angles(&e);
+        if !self.held {
+            self.current_law(y, &tm, &tz, &theta, [psi, rate, acc]);
+        }
+        self.last_wrench = self.wrench([y[0], y[1], y[2]], &r, &tm, !self.held)?;
+        Ok((r, psi, theta))
+    }
+
+    /// The current law (feedback, feed-forward, saturation) at the state `y`
+    /// with attitude `tm = [T_m]`, commanded-yaw rotation `tz`, attitude error
+    /// `theta` and the commanded yaw, rate and acceleration `path`, into
+    /// `self.currents`.
+    fn current_law(
+        &mut self,
+        y: &[f64; STATE_LEN],
+        tm: &Rotation,
+        tz: &Rotation,
+        theta: &[f64; 3],
+        path: [f64; 3],
+    ) {
+        let [psi, rate, acc] = path;
+        match self.table {
+            Some(table) => {
+                table.interpolate(
+                    psi,
+                    &mut self.equilibrium,
+                    &mut self.torque_z,
+                    &mut self.gain,
+                );
+                let p = [y[0], y[1], y[2]];
+                let v = [y[3], y[4], y[5]];
+                let pr = crate::linear_model::mat3_vec(tz, p);
+                let vr = crate::linear_model::mat3_vec(tz, v);
+                let x = [
+                    y[10] - tm[0][2] * rate,
+                    y[11] - tm[1][2] * rate,
+                    y[12] - tm[2][2] * rate,
+                    theta[0],
+                    theta[1],
+                    theta[2],
+                    vr[0],
+                    vr[1],
+                    vr[2],
+                    pr[0],
+                    pr[1],
+                    pr[2],
+                ];
+                let tz_ff = if self.sim.options.yaw_feedforward {
+                    self.sim.system.core().inertia()[2] * acc
+                } else {
+                    0.0
+                };
+                for n in 0..self.currents.len() {
+                    let k = &self.gain[12 * n..12 * n + 12];
+                    let fb: f64 = k.iter().zip(&x).map(|(a, b)| a * b).sum();
+                    let i = self.equilibrium[n] + self.torque_z[n] * tz_ff - fb;
+                    let l = self.limits[n];
+                    self.currents[n] = i.clamp(-l, l);
+                }
+            }
+            None => self.currents.iter_mut().for_each(|c| *c = 0.0),
+        }
+    }
+
+    /// The wrench at centroid `p` and attitude `r` (`tm = r^T`) for
+    /// `self.currents`; `combine` first combines the fitted coefficients with
+    /// the currents (otherwise the held combination of the last sample is
+    /// used).
+    fn wrench(
+        &mut self,
+        p: [f64; 3],
+        r: &Rotation,
+        tm: &Rotation,
+        combine: bool,
+    ) -> Result<Wrench, LevitationError> {
+        let sim = self.sim;
+        let system = &sim.system;
+        let core = system.core();
+        if self.currents.iter().all(|&c| c == 0.0) {
+            return Ok(Wrench::default());
+        }
+        match (&sim.options.force_model, &sim.fitted) {
+            (ForceModel::Expansion, Some(f)) if !combine && self.jet.is_some() => {
+                let jet = self
+                    .jet
+                    .as_mut()
+                    .ok_or_else(|| LevitationError::Numerical {
+                        context: "expansion force model".into(),
+                        reason: "local field jet missing".into(),
+                    })?;
+                let acc = jet.columns_at(f, p);
+                Ok(expansion_wrench_columns(
+                    core,
+                    &acc,
+                    sim.options.force_second_moment,
+                    r,
+                ))
+            }
+            (ForceModel::Expansion, Some(f)) => {
+                if combine {
+                    f.combine(&self.currents, &mut self.combined);
+                }
+                if sim.options.force_second_moment {
+                    let e = f.expansion_at(
+                        &self.combined,
+                        p,
+                        &mut self.monomials,
+                        3,
+                        Some(&mut self.third),
+                    );
+                    Ok(expansion_wrench(core, &e, Some(&self.third), r))
+                } else {
+                    let e = f.expansion_at(&self.combined, p, &mut self.monomials, 2, None);
+                    Ok(expansion_wrench(core, &e, None, r))
+                }
+            }
+            (ForceModel::Expansion, None) => {
+                let e = exact_expansion(system.array(), p, &self.currents)?;
+                Ok(expansion_wrench(core, &e, None, r))
+            }
+            (ForceModel::Volume(_), Some(f)) => {
+                if combine {
+                    f.combine(&self.currents, &mut self.combined);
+                }
+                let nodes = sim
+                    .nodes
+                    .as_ref()
+                    .ok_or_else(|| LevitationError::Numerical {
+                        context: "volume force model".into(),
+                        reason: "quadrature nodes missing".into(),
+                    })?;
+                let combined = &self.combined;
+                let table = &mut self.monomials;
+                volume_wrench_with(core, nodes, p, r, |x| {
+                    Ok::<FieldExpansion, LevitationError>(
+                        f.expansion_at(combined, x, table, 1, None),
+                    )
+                })
+            }
+            (ForceModel::Volume(q), None) => {
+                let pose = CorePose {
+                    position: p,
+                    angles: euler_321_angles(tm),
+                };
+                volume_wrench(system.array(), core, &pose, &self.currents, q)
+            }
+        }
+    }
+}
+
+impl SampledSystem for Model<'_> {
+    /// The current law at the sampling instant, then the fitted coefficients
+    /// combined with the new currents once for the whole interval.
+    fn sample(&mut self, t: f64, y: &[f64; STATE_LEN]) -> Result<(), LevitationError> {
+        let q = [y[6], y[7], y[8], y[9]];
+        let tm = transpose(&quaternion_to_rotation(q));
+        let path = {
+            let (psi, rate, acc) = self.scenario.command.at(t);
+            [psi, rate, acc]
+        };
+        let tz = euler_321([0.0, 0.0, path[0]]);
+        let theta = euler_321_angles(&mat3_mul(&tm, &transpose(&tz)));
+        self.current_law(y, &tm, &tz, &theta, path);
+        match (&self.sim.fitted, self.jet.as_mut()) {
+            (Some(f), Some(jet)) => jet.set_currents(f, &self.currents, [y[0], y[1], y[2]]),
+            (Some(f), None) => f.combine(&self.currents, &mut self.combined),
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+impl OdeSystem for Model<'_> {
+    fn rhs(
+        &mut self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+        dy: &mut [f64; STATE_LEN],
+    ) -> Result<(), LevitationError> {
+        let r = if self.held {
+            // Held currents: only the wrench at the actual pose is needed.
+            let r = quaternion_to_rotation([y[6], y[7], y[8], y[9]]);
+            self.last_wrench = self.wrench([y[0], y[1], y[2]], &r, &transpose(&r), false)?;
+            r
+        } else {
+            self.evaluate(t, y)?.0
+        };
+        let (fd, td) = self.scenario.disturbance.at(t);
+        let system = &self.sim.system;
+        let core = system.core();
+        let w = self.last_wrench;
+        state_derivative(
+            y,
+            &r,
+            w.torque,
+            w.force,
+            fd,
+            td,
+            core.mass(),
+            core.inertia(),
+            system.gravity(),
+            dy,
+        );
+        Ok(())
+    }
+
+    fn project(&self, y: &mut [f64; STATE_LEN]) {
+        let q = normalized([y[6], y[7], y[8], y[9]]);
+        y[6..10].copy_from_slice(&q);
+    }
+
+    /// `T (A - B K) T+` at the commanded yaw: the linear closed loop of the
+    /// gain table mapped onto the 13-element state. `T+` takes a state
+    /// change to the eq. 30 error (`Omega = w`, `theta = 2 Xi(q)^T dq`,
+    /// `V = Tz v`, `p_ref = Tz p`, with `dq = Xi(q) dphi / 2` for a small body
+    /// rotation `dphi`), `T` the way back. Zero with the currents off.
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64; STATE_LEN],
+        jac: &mut [[f64; STATE_LEN]; STATE_LEN],
+    ) -> bool {
+        let (psi, _, _) = self.scenario.command.at(t);
+        let q = [y[6], y[7], y[8], y[9]];
+        if let Some((p0, q0)) = self.jacobian_at {
+            let dq = (0..4).map(|i| (q[i] - q0[i]).abs()).fold(0.0, f64::max);
+            if (psi - p0).abs() <= JACOBIAN_YAW_CHANGE && dq <= JACOBIAN_QUATERNION_CHANGE {
+                return false;
+            }
+        }
+        self.jacobian_at = Some((psi, q));
+        jac.iter_mut()
+            .for_each(|r| r.iter_mut().for_each(|v| *v = 0.0));
+        let Some(table) = self.table else {
+            // Currents off: only the kinematic couplings (exact, linear).
+            for i in 0..3 {
+                jac[i][3 + i] = 1.0;
+            }
+            return true;
+        };
+        let mut acl = [0.0; 144];
+        table.closed_loop(psi, &mut acl);
+        let tz = euler_321([0.0, 0.0, psi]);
+        let (q0, q1, q2, q3) = (y[6], y[7], y[8], y[9]);
+        let xi = [[-q1, -q2, -q3], [q0, -q3, q2], [q3, q0, -q1], [-q2, q1, q0]];
+        // T+ (12 x 13).
+        let mut tp = [[0.0; STATE_LEN]; 12];
+        for i in 0..3 {
+            tp[i][10 + i] = 1.0;
+            for k in 0..4 {
+                tp[3 + i][6 + k] = 2.0 * xi[k][i];
+            }
+            for j in 0..3 {
+                tp[6 + i][3 + j] = tz[i][j];
+                tp[9 + i][j] = tz[i][j];
+            }
+        }
+        // M = Acl T+ (12 x 13).
+        let mut m = [[0.0; STATE_LEN]; 12];
+        for i in 0..12 {
+            for (k, tpk) in tp.iter().enumerate() {
+                let a = acl[12 * i + k];
+                if a != 0.0 {
+                    for (mij, &t) in m[i].iter_mut().zip(tpk) {
+                        *mij += a * t;
+                    }
+                }
+            }
+        }
+        // J = T M with T (13 x 12): rows p, v from Tz^T, q from Xi / 2, w.
+        for j in 0..STATE_LEN {
+            for a in 0..3 {
+                let (mut p, mut v) = (0.0, 0.0);
+                for i in 0..3 {
+                    p += tz[i][a] * m[9 + i][j];
+                    v += tz[i][a] * m[6 + i][j];
+                }
+                jac[a][j] = p;
+                jac[3 + a][j] = v;
+                jac[10 + a][j] = m[a][j];
+            }
+            for k in 0..4 {
+                jac[6 + k][j] = 0.5 * (0..3).map(|i| xi[k][i] * m[3 + i][j]).sum::<f64>();
+            }
+        }
+        true
+    }
+
+    fn check(&self, t: f64, y: &[f64; STATE_LEN]) -> Result<(), LevitationError> {
+        if y.iter().any(|v| !v.is_finite()) {
+            return Err(LevitationError::Numerical {
+                context: format!("simulation '{}' at t = {t} s", self.scenario.name),
+                reason: "the state is no longer finite".into(),
+            });
+        }
+        let p = [y[0], y[1], y[2]];
+        let d = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        let max = self.sim.options.max_excursion;
+        if d > max {
+            return Err(LevitationError::Numerical {
+                context: format!("simulation '{}' at t = {t} s", self.scenario.name),
+                reason: format!(
+                    "the core left the simulated region: its centroid {p:?} m is {d} m from the nominal position, more than the allowed {max} m (max_excursion)"
+                ),
+            });
+        }
+        let bottom = p[2] - self.sim.reach;
+        let plane = -self.sim.system.height();
+        if bottom <= plane {
+            return Err(LevitationError::Numerical {
+                context: format!("simulation '{}' at t = {t} s", self.scenario.name),
+                reason: format!(
+                    "the core reaches the coil plane z = {plane} m (centroid {p:?} m, core extent {} m)",
+                    self.sim.reach
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+fn metrics(
+    samples: &[SimulationSample],
+    limits: &[f64],
+    options: &SimulationOptions,
+    duration: f64,
+) -> SimulationMetrics {
+    let pos_err = |s: &SimulationSample| {
+        let p = [s.state[0], s.state[1], s.state[2]];
+        (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt()
+    };
+    let att_err = |s: &SimulationSample| {
+        let e = euler_321(s.attitude_error);
+        rotation_angle(&e)
+    };
+    let mut max_p: f64 = 0.0;
+    let mut max_a: f64 = 0.0;
+    let mut max_i: f64 = 0.0;
+    for s in samples {
+        max_p = max_p.max(pos_err(s));
+        max_a = max_a.max(att_err(s));
+        for (c, l) in s.currents.iter().zip(limits) {
+            max_i = max_i.max(c.abs() / l);
+        }
+    }
+    let settling_time = samples.last().and_then(|last| {
+        let fp = [last.state[0], last.state[1], last.state[2]];
+        let fa = last.attitude_error;
+        let inside = |s: &SimulationSample| {
+            (0..3).all(|i| (s.state[i] - fp[i]).abs() <= options.settle_position)
+                && (0..3).all(|i| (s.attitude_error[i] - fa[i]).abs() <= options.settle_angle)
+        };
+        let mut t = None;
+        for s in samples.iter().rev() {
+            if inside(s) {
+                t = Some(s.time);
+            } else {
+                break;
+            }
+        }
+        t
+    });
+    SimulationMetrics {
+        max_position_error: max_p,
+        max_attitude_error: max_a,
+        max_current_ratio: max_i,
+        saturated: max_i >= 1.0 - 1e-12,
+        final_position_error: samples.last().map_or(0.0, pos_err),
+        final_attitude_error: samples.last().map_or(0.0, att_err),
+        settled: settling_time.is_some_and(|t| t <= 0.8 * duration),
+        settling_time,
+    }
+}
