@@ -467,3 +467,23 @@ pub(crate) fn table_items<'a, 'i>(
         }
     }
 }
+
+/// Reads every `[[<key>]]` table of `table` (checked against `allowed`) with `read`;
+/// `None` if any item failed (each failure has recorded its issues).
+pub(crate) fn read_table_items<T>(
+    cx: &mut Context<'_>,
+    table: &Table<'_, '_>,
+    key: &str,
+    allowed: &[&str],
+    mut read: impl FnMut(&mut Context<'_>, &Table<'_, '_>) -> Option<T>,
+) -> Option<Vec<T>> {
+    let mut out = Vec::new();
+    let mut ok = true;
+    for (item_key, node) in table_items(cx, table, key) {
+        match Table::open(cx, table, &item_key, node, allowed).and_then(|t| read(cx, &t)) {
+            Some(v) => out.push(v),
+            None => ok = false,
+        }
+    }
+    ok.then_some(out)
+}

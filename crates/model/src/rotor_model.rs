@@ -15,7 +15,8 @@ use ambkit_rotor::{
 };
 
 use crate::document::{
-    Context, Node, Table, missing, out_of_range, parse_document, required, table_items,
+    Context, Node, Table, missing, out_of_range, parse_document, read_table_items, required,
+    table_items,
 };
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::lti_model::{ModelInfo, read_info, read_model_file};
@@ -1267,16 +1268,10 @@ fn read_sensors(
     top: &Table<'_, '_>,
     span: Option<(f64, f64)>,
 ) -> Option<Vec<Sensor>> {
-    let mut out = Vec::new();
     let mut names = Vec::new();
-    let mut ok = true;
-    for (key, node) in table_items(cx, top, "sensor") {
-        let Some(t) = Table::open(cx, top, &key, node, SENSOR_KEYS) else {
-            ok = false;
-            continue;
-        };
-        let name = device_name(cx, &t, "sensor", &mut names);
-        let position = device_position(cx, &t, "sensor", span);
+    read_table_items(cx, top, "sensor", SENSOR_KEYS, |cx, t| {
+        let name = device_name(cx, t, "sensor", &mut names);
+        let position = device_position(cx, t, "sensor", span);
         let gain = match t.get("gain") {
             Some(n) => match cx.quantity(n, &t.key_path("gain"), VOLT_PER_METRE) {
                 Some(g) if g != 0.0 => Some(g),
@@ -1292,15 +1287,9 @@ fn read_sensors(
             },
             None => Some(1.0),
         };
-        let dynamics = read_dynamics(cx, &t);
-        match (name, position, gain, dynamics) {
-            (Some(name), Some(position), Some(gain), Some(dynamics)) => {
-                out.push(Sensor::ideal(&name, position).with_dynamics(gain, dynamics));
-            }
-            _ => ok = false,
-        }
-    }
-    ok.then_some(out)
+        let dynamics = read_dynamics(cx, t);
+        Some(Sensor::ideal(&name?, position?).with_dynamics(gain?, dynamics?))
+    })
 }
 
 fn read_actuators(
@@ -1308,16 +1297,10 @@ fn read_actuators(
     top: &Table<'_, '_>,
     span: Option<(f64, f64)>,
 ) -> Option<Vec<Actuator>> {
-    let mut out = Vec::new();
     let mut names = Vec::new();
-    let mut ok = true;
-    for (key, node) in table_items(cx, top, "actuator") {
-        let Some(t) = Table::open(cx, top, &key, node, AMB_ACTUATOR_KEYS) else {
-            ok = false;
-            continue;
-        };
-        let name = device_name(cx, &t, "actuator", &mut names);
-        let position = device_position(cx, &t, "actuator", span);
+    read_table_items(cx, top, "actuator", AMB_ACTUATOR_KEYS, |cx, t| {
+        let name = device_name(cx, t, "actuator", &mut names);
+        let position = device_position(cx, t, "actuator", span);
         let mut gain = |key: &str, dim: Dimension, default: f64, nonzero: bool| match t.get(key) {
             Some(n) => match cx.quantity(n, &t.key_path(key), dim) {
                 Some(v) if !nonzero || v != 0.0 => Some(v),
@@ -1336,15 +1319,11 @@ fn read_actuators(
         let k_i = gain("k_i", Dimension::FORCE_PER_CURRENT, 1.0, true);
         let k_x = gain("k_x", Dimension::STIFFNESS, 0.0, false);
         let k_a = gain("amplifier_gain", AMPERE_PER_VOLT, 1.0, true);
-        let dynamics = read_dynamics(cx, &t);
-        match (name, position, k_i, k_x, k_a, dynamics) {
-            (Some(name), Some(position), Some(k_i), Some(k_x), Some(k_a), Some(dynamics)) => {
-                out.push(Actuator::new(&name, position, k_a, k_i, k_x, dynamics));
-            }
-            _ => ok = false,
-        }
-    }
-    ok.then_some(out)
+        let dynamics = read_dynamics(cx, t);
+        Some(Actuator::new(
+            &name?, position?, k_a?, k_i?, k_x?, dynamics?,
+        ))
+    })
 }
 
 fn zero_length(node: &Node<'_>, path: &str, valid: &str) -> Issue {

@@ -25,14 +25,7 @@ use ambkit_lti::{SignalNames, StateSpace, Timebase};
 use crate::closed_loop::{ClosedLoop, IsoZone, StructuralModel, assemble, iso_14839_zone};
 use crate::components::Actuator;
 use crate::error::{Result, RotorError};
-use crate::unbalance::require_stable;
-
-fn complex_pairs<S: serde::Serializer>(
-    values: &[Complex64],
-    serializer: S,
-) -> std::result::Result<S::Ok, S::Error> {
-    serializer.collect_seq(values.iter().map(|v| [v.re, v.im]))
-}
+use crate::unbalance::{complex_pairs, require_stable};
 
 /// The compliance of one bearing axis over frequency.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -131,7 +131,8 @@ impl Probe {
     }
 }
 
-fn complex_pairs<S: serde::Serializer>(
+/// Serializes complex values as `[re, im]` pairs.
+pub(crate) fn complex_pairs<S: serde::Serializer>(
     values: &[Complex64],
     serializer: S,
 ) -> std::result::Result<S::Ok, S::Error> {

@@ -150,24 +150,12 @@ pub fn report_section(spec: &DesignSpec) -> Result<ambkit_report::Section, CliEr
     let Some(p) = &outcome.pareto else {
         return Ok(section);
     };
-    let [a, b] = p.objectives;
-    let mut points: Vec<(f64, f64)> = p.cloud.iter().map(|v| (v[0], v[1])).collect();
-    let first = points.len();
-    points.extend(
-        p.designs
-            .iter()
-            .map(|d| (a.value(&d.metrics), b.value(&d.metrics))),
-    );
-    let front: Vec<usize> = (first..points.len()).collect();
-    let svg = ambkit_report::design::pareto_svg(
+    let svg = search::pareto_plot(
         &format!(
             "Design search: {} feasible of {}",
             outcome.feasible, outcome.candidates
         ),
-        &format!("{} [{}]", a.name(), a.unit()),
-        &format!("{} [{}]", b.name(), b.unit()),
-        &points,
-        &front,
+        p,
     )?;
     let best = &outcome.best;
     let mut sub = ambkit_report::Section::new("Design search (spec Table 3.3)")

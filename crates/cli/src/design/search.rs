@@ -138,6 +138,33 @@ fn progress_bar(total: usize, quiet: bool) -> ProgressBar {
     bar
 }
 
+/// The Pareto scatter (SVG): at most 20 000 feasible candidates (evenly strided, so the
+/// file stays small) and the front highlighted.
+pub fn pareto_plot(title: &str, p: &ambkit_design::ParetoFront) -> Result<String, CliError> {
+    let [a, b] = p.objectives;
+    let stride = p.cloud.len().div_ceil(20_000).max(1);
+    let mut points: Vec<(f64, f64)> = p
+        .cloud
+        .iter()
+        .step_by(stride)
+        .map(|v| (v[0], v[1]))
+        .collect();
+    let first = points.len();
+    points.extend(
+        p.designs
+            .iter()
+            .map(|d| (a.value(&d.metrics), b.value(&d.metrics))),
+    );
+    let front: Vec<usize> = (first..points.len()).collect();
+    Ok(ambkit_report::design::pareto_svg(
+        title,
+        &format!("{} [{}]", a.name(), a.unit()),
+        &format!("{} [{}]", b.name(), b.unit()),
+        &points,
+        &front,
+    )?)
+}
+
 /// The Pareto front as a table (none without a Pareto pair).
 pub fn front_table(out: &SearchOutcome) -> Result<Option<Table>, CliError> {
     let Some(p) = &out.pareto else {
@@ -239,34 +266,12 @@ pub fn run(args: &DesignSearchArgs) -> Result<(), CliError> {
     bar.finish_and_clear();
     let outcome = outcome?;
     if let (Some(path), Some(p)) = (&args.plot, &outcome.pareto) {
-        let [a, b] = p.objectives;
-        // Plot at most 20 000 candidates (evenly strided) so the SVG stays small.
-        let stride = p.cloud.len().div_ceil(20_000).max(1);
-        let mut points: Vec<(f64, f64)> = p
-            .cloud
-            .iter()
-            .step_by(stride)
-            .map(|v| (v[0], v[1]))
-            .collect();
-        let first = points.len();
-        points.extend(
-            p.designs
-                .iter()
-                .map(|d| (a.value(&d.metrics), b.value(&d.metrics))),
+        let title = format!(
+            "{}: {} feasible designs",
+            spec.display_name(),
+            outcome.feasible
         );
-        let front: Vec<usize> = (first..points.len()).collect();
-        let svg = ambkit_report::design::pareto_svg(
-            &format!(
-                "{}: {} feasible designs",
-                spec.display_name(),
-                outcome.feasible
-            ),
-            &format!("{} [{}]", a.name(), a.unit()),
-            &format!("{} [{}]", b.name(), b.unit()),
-            &points,
-            &front,
-        )?;
-        write_file(path, svg.as_bytes())?;
+        write_file(path, pareto_plot(&title, p)?.as_bytes())?;
     }
     if args.common.json {
         return print_json(&to_json(&outcome));

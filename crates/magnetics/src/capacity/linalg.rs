@@ -103,7 +103,7 @@ pub(super) fn negative_definite(a: &[f64], n: usize) -> bool {
 pub(super) fn golden_min(f: &dyn Fn(f64) -> f64, x0: f64, h: f64) -> (f64, f64) {
     let f0 = f(x0);
     let (fp, fm) = (f(x0 + h), f(x0 - h));
-    let (mut a, mut c);
+    let (a, c);
     if fp >= f0 && fm >= f0 {
         a = x0 - h;
         c = x0 + h;
@@ -126,41 +126,29 @@ pub(super) fn golden_min(f: &dyn Fn(f64) -> f64, x0: f64, h: f64) -> (f64, f64) 
         a = prev.min(next);
         c = prev.max(next);
     }
-    let g = (5.0_f64.sqrt() - 1.0) / 2.0;
-    let mut x1 = c - g * (c - a);
-    let mut x2 = a + g * (c - a);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..200 {
-        if (c - a) <= 1e-11 * (x1.abs() + h) {
-            break;
-        }
-        if f1 <= f2 {
-            c = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = c - g * (c - a);
-            f1 = f(x1);
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + g * (c - a);
-            f2 = f(x2);
-        }
-    }
-    if f1 <= f2 { (x1, f1) } else { (x2, f2) }
+    golden_section(f, a, c, &|x| 1e-11 * (x.abs() + h))
 }
 
 /// Minimizes `f` on `[a, c]` by golden section (unimodal there), to a relative width of
 /// `1e-13`. Returns the minimizer and value.
 pub(super) fn golden_on(f: &dyn Fn(f64) -> f64, a: f64, c: f64) -> (f64, f64) {
-    let (mut a, mut c) = (a.min(c), a.max(c));
+    golden_section(f, a.min(c), a.max(c), &|x| 1e-13 * (1.0 + x.abs()))
+}
+
+/// Golden-section minimization of `f` on `[a, c]` (`a <= c`, unimodal there) until the
+/// bracket is at most `width(x)` wide at the current point `x`; the minimizer and value.
+fn golden_section(
+    f: &dyn Fn(f64) -> f64,
+    mut a: f64,
+    mut c: f64,
+    width: &dyn Fn(f64) -> f64,
+) -> (f64, f64) {
     let g = (5.0_f64.sqrt() - 1.0) / 2.0;
     let mut x1 = c - g * (c - a);
     let mut x2 = a + g * (c - a);
     let (mut f1, mut f2) = (f(x1), f(x2));
     for _ in 0..200 {
-        if (c - a) <= 1e-13 * (1.0 + x1.abs()) {
+        if (c - a) <= width(x1) {
             break;
         }
         if f1 <= f2 {
