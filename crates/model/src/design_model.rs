@@ -14,7 +14,9 @@ use ambkit_design::{
 use ambkit_magnetics::MaterialPreset;
 use toml::de::DeValue;
 
-use crate::document::{Context, Node, Table, missing, out_of_range, parse_document, table_items};
+use crate::document::{
+    Context, Node, Table, missing, out_of_range, parse_document, required_table, table_items,
+};
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::lti_model::{ModelInfo, read_info, read_model_file};
 use crate::units::Dimension;
@@ -169,19 +171,14 @@ pub fn parse_design_spec(
     let mut cx = Context::new(source);
     let top = Table::root(&mut cx, &root, DESIGN_TOP_LEVEL_KEYS);
     let info = read_info(&mut cx, &top);
-    let req_table = match top.get("requirements") {
-        Some(n) => Table::open(&mut cx, &top, "requirements", n, REQUIREMENT_KEYS),
-        None => {
-            cx.push(
-                Issue::new(
-                    IssueKind::MissingKey,
-                    "the spec has no performance requirements: add a [requirements] table",
-                )
-                .help("see examples/design/sec_5_3.toml"),
-            );
-            None
-        }
-    };
+    let req_table = required_table(
+        &mut cx,
+        &top,
+        "requirements",
+        REQUIREMENT_KEYS,
+        "the spec has no performance requirements: add a [requirements] table",
+        "see examples/design/sec_5_3.toml",
+    );
     let requirements = req_table
         .as_ref()
         .and_then(|t| read_requirements(&mut cx, t));

@@ -412,6 +412,25 @@ pub(crate) fn out_of_range(node: &Node<'_>, path: &str, valid: &str) -> Issue {
     .help(valid.to_string())
 }
 
+/// The required top-level table `key` of `top`, checked against `allowed`; when it is
+/// absent, a `MissingKey` issue with `message` and `help` (the model defines nothing).
+pub(crate) fn required_table<'a, 'i>(
+    cx: &mut Context<'_>,
+    top: &Table<'a, 'i>,
+    key: &str,
+    allowed: &[&str],
+    message: &str,
+    help: &str,
+) -> Option<Table<'a, 'i>> {
+    match top.get(key) {
+        Some(node) => Table::open(cx, top, key, node, allowed),
+        None => {
+            cx.push(Issue::new(IssueKind::MissingKey, message).help(help));
+            None
+        }
+    }
+}
+
 /// A required key: its node, or a `MissingKey` issue at the table header.
 pub(crate) fn required<'a, 'i>(
     cx: &mut Context<'_>,

@@ -11,7 +11,9 @@ use ambkit_levitation::{
     Suspension, Winding,
 };
 
-use crate::document::{Context, Node, Table, missing, out_of_range, parse_document, table_items};
+use crate::document::{
+    Context, Node, Table, missing, out_of_range, parse_document, required_table, table_items,
+};
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::lti_model::{ModelInfo, read_info, read_model_file};
 use crate::units::Dimension;
@@ -126,20 +128,15 @@ pub fn parse_lgmss_model(source: &str, name: &str) -> Result<LgmssModel, ModelEr
     let mut cx = Context::new(source);
     let top = Table::root(&mut cx, &root, LGMSS_TOP_LEVEL_KEYS);
     let info = read_info(&mut cx, &top);
-    let built = match top.get("lgmss") {
-        Some(node) => Table::open(&mut cx, &top, "lgmss", node, LGMSS_KEYS)
-            .and_then(|t| read_lgmss(&mut cx, &t)),
-        None => {
-            cx.push(
-                Issue::new(
-                    IssueKind::MissingKey,
-                    "the model defines no suspension: add an [lgmss] table",
-                )
-                .help("see examples/lgmss/eight_coil.toml"),
-            );
-            None
-        }
-    };
+    let built = required_table(
+        &mut cx,
+        &top,
+        "lgmss",
+        LGMSS_KEYS,
+        "the model defines no suspension: add an [lgmss] table",
+        "see examples/lgmss/eight_coil.toml",
+    )
+    .and_then(|t| read_lgmss(&mut cx, &t));
     let model = match (info, built) {
         (Some(info), Some((suspension, lqr))) => Some(LgmssModel {
             file: name.to_string(),

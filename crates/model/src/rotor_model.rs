@@ -16,7 +16,7 @@ use ambkit_rotor::{
 
 use crate::document::{
     Context, Node, Table, missing, out_of_range, parse_document, read_table_items, required,
-    table_items,
+    required_table, table_items,
 };
 use crate::error::{Issue, IssueKind, ModelError};
 use crate::lti_model::{ModelInfo, read_info, read_model_file};
@@ -282,20 +282,15 @@ pub fn parse_rotor_model(source: &str, name: &str) -> Result<RotorModel, ModelEr
     let top = Table::root(&mut cx, &root, ROTOR_TOP_LEVEL_KEYS);
     let info = read_info(&mut cx, &top);
     let system = read_system(&mut cx, &top);
-    let rotor = match top.get("rotor") {
-        Some(node) => Table::open(&mut cx, &top, "rotor", node, ROTOR_KEYS)
-            .and_then(|t| read_rotor(&mut cx, &t)),
-        None => {
-            cx.push(
-                Issue::new(
-                    IssueKind::MissingKey,
-                    "the model defines no rotor: add [[rotor.shaft]] tables",
-                )
-                .help("see examples/rotor/pinned_beam.toml"),
-            );
-            None
-        }
-    };
+    let rotor = required_table(
+        &mut cx,
+        &top,
+        "rotor",
+        ROTOR_KEYS,
+        "the model defines no rotor: add [[rotor.shaft]] tables",
+        "see examples/rotor/pinned_beam.toml",
+    )
+    .and_then(|t| read_rotor(&mut cx, &t));
     let span = rotor.as_ref().map(|r| {
         let p = r.node_positions();
         (

@@ -576,17 +576,25 @@ const SYMBOLS: &[Symbol] = &[
     sym("K", 1.0, 0, Dimension::TEMPERATURE, true),
     sym("L", 1.0, -3, Dimension::VOLUME, true),
     sym("%", 1.0, -2, Dimension::DIMENSIONLESS, false),
+    sym("in", 0.0254, 0, Dimension::LENGTH, false),
 ];
+
+/// The symbols of [`SYMBOLS`], in table order (derived at compile time).
+const SYMBOL_NAMES: [&str; SYMBOLS.len()] = {
+    let mut names = [""; SYMBOLS.len()];
+    let mut k = 0;
+    while k < SYMBOLS.len() {
+        names[k] = SYMBOLS[k].symbol;
+        k += 1;
+    }
+    names
+};
 
 /// Every unit symbol the parser knows, for help texts and documentation.
 ///
 /// `m g s min h Hz rpm rps rad deg ° rev N Pa bar J W A At C V Ohm ohm Ω S F H T G Wb Oe
-/// K L %`; all but `min h rpm rps deg ° rev %` take an SI prefix.
-pub const UNIT_SYMBOLS: &[&str] = &[
-    "m", "g", "s", "min", "h", "Hz", "rpm", "rps", "rad", "deg", "°", "rev", "N", "Pa", "bar", "J",
-    "W", "A", "At", "C", "V", "Ohm", "ohm", "Ω", "S", "F", "H", "T", "G", "Wb", "Oe", "K", "L",
-    "%",
-];
+/// K L % in`; all but `min h rpm rps deg ° rev % in` take an SI prefix.
+pub const UNIT_SYMBOLS: &[&str] = &SYMBOL_NAMES;
 
 /// SI prefixes and their powers of ten; two-letter `da` is tried first.
 const PREFIXES: &[(&str, i32)] = &[

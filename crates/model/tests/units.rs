@@ -111,3 +111,16 @@ fn unit_products_and_quotients_agree() {
         assert!((ua.scale() - ub.scale()).abs() < 1e-15, "{a} vs {b}");
     }
 }
+
+/// The inch is 25.4 mm exactly, takes no prefix, and does not shadow `min`.
+#[test]
+fn inch_is_25_4_mm() {
+    let d = parse_quantity("1 in", Dimension::LENGTH).unwrap();
+    assert_eq!(d, 0.0254);
+    assert!(
+        (parse_quantity("2 in^2", Dimension::AREA).unwrap() - 2.0 * 0.0254 * 0.0254).abs() < 1e-18
+    );
+    assert_eq!(parse_quantity("2 min", Dimension::TIME).unwrap(), 120.0);
+    assert!(parse_quantity("1 kin", Dimension::LENGTH).is_err());
+    assert!(ambkit_model::units::UNIT_SYMBOLS.contains(&"in"));
+}
