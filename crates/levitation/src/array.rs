@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::coil::{Coil, Pose, Winding};
 use crate::error::LevitationError;
 use crate::field::FieldExpansion;
+use crate::filament::LANES;
 
 /// What every coil of a planar array has in common.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -314,16 +315,26 @@ impl CoilArray {
             });
         }
         self.check_currents(currents)?;
-        crate::par::for_each_point(points, out, |p| {
-            let mut b = [0.0; 3];
-            for (c, &i) in self.coils.iter().zip(currents) {
-                let bc = c.field_per_ampere(p)?;
-                for k in 0..3 {
-                    b[k] += i * bc[k];
-                }
-            }
-            Ok(b)
+        crate::par::for_each_chunk(points, out, |ps, os| {
+            pulp::Arch::new().dispatch(ArrayChunk {
+                array: self,
+                currents,
+                ps,
+                os,
+            })
         })
+    }
+
+    /// Total B at one point, coil by coil.
+    fn field_at(&self, p: [f64; 3], currents: &[f64]) -> Result<[f64; 3], LevitationError> {
+        let mut b = [0.0; 3];
+        for (c, &i) in self.coils.iter().zip(currents) {
+            let bc = c.field_per_ampere(p)?;
+            for k in 0..3 {
+                b[k] += i * bc[k];
+            }
+        }
+        Ok(b)
     }
 
     /// Total B, `[dB]` and second-order gradients at `point` for `currents`.
@@ -343,4 +354,56 @@ impl CoilArray {
 
 fn round_deg(angle: f64) -> f64 {
     (angle.to_degrees() * 1e6).round() / 1e6
+}
+
+/// One chunk of [`CoilArray::field_at_points`]: blocks of [`LANES`] points,
+/// each coil by the vectorized filament kernel where it applies, run with
+/// the processor's vector instructions. A block with a point the kernel does
+/// not cover goes point by point, so errors name the first offending point.
+struct ArrayChunk<'a> {
+    array: &'a CoilArray,
+    currents: &'a [f64],
+    ps: &'a [[f64; 3]],
+    os: &'a mut [[f64; 3]],
+}
+
+impl pulp::WithSimd for ArrayChunk<'_> {
+    type Output = Result<(), LevitationError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let (array, currents) = (self.array, self.currents);
+        let mut blocks = self.ps.chunks_exact(LANES);
+        let mut outs = self.os.chunks_exact_mut(LANES);
+        for (pb, ob) in (&mut blocks).zip(&mut outs) {
+            let Ok(pb) = <&[[f64; 3]; LANES]>::try_from(pb) else {
+                continue;
+            };
+            let mut acc = [[0.0; 3]; LANES];
+            for (c, &i) in array.coils.iter().zip(currents) {
+                match c.filament_lanes(pb) {
+                    Some(b) => {
+                        for (a, bl) in acc.iter_mut().zip(&b) {
+                            for k in 0..3 {
+                                a[k] += i * bl[k];
+                            }
+                        }
+                    }
+                    None => {
+                        for (a, p) in acc.iter_mut().zip(pb) {
+                            let bl = c.field_per_ampere(*p)?;
+                            for k in 0..3 {
+                                a[k] += i * bl[k];
+                            }
+                        }
+                    }
+                }
+            }
+            ob.copy_from_slice(&acc);
+        }
+        for (o, p) in outs.into_remainder().iter_mut().zip(blocks.remainder()) {
+            *o = array.field_at(*p, currents)?;
+        }
+        Ok(())
+    }
 }

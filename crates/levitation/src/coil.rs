@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 use crate::error::LevitationError;
 use crate::field::{FieldExpansion, MU_0};
 use crate::filament::{
-    Kernel, WIRE_REL, expansion_from_jets, fast_radius, loop_kernel, loop_kernel_f64,
+    Kernel, LANES, WIRE_REL, expansion_from_jets, fast_radius, loop_kernel, loop_kernel_f64,
+    loop_lanes,
 };
 use crate::jet::{Jet2, Real};
 use crate::quadrature::{bernstein, gauss_legendre, nodes_for};
@@ -464,6 +465,30 @@ impl Coil {
             };
         }
         self.eval(point, point)
+    }
+
+    /// B (T) per ampere at [`LANES`] points at once by the vectorized
+    /// filament kernel, or `None` when this coil is not a filament the f64
+    /// kernel covers or a point is not finite or lies on the wire (the
+    /// single-point [`Self::field_per_ampere`] then gives the answer or names
+    /// the error).
+    #[inline(always)]
+    pub(crate) fn filament_lanes(&self, points: &[[f64; 3]; LANES]) -> Option<[[f64; 3]; LANES]> {
+        let Winding::Filament { radius } = self.winding else {
+            return None;
+        };
+        if !fast_radius(radius) || !points.iter().flatten().all(|c| c.is_finite()) {
+            return None;
+        }
+        let local: [[f64; 3]; LANES] = core::array::from_fn(|i| self.pose.local_of(points[i]));
+        let (b, ok) = loop_lanes(&local, radius);
+        if !ok.iter().all(|&k| k) {
+            return None;
+        }
+        let k = 0.5 * MU_0 * radius * f64::from(self.turns);
+        Some(core::array::from_fn(|i| {
+            self.pose.global_of([b[i][0] * k, b[i][1] * k, b[i][2] * k])
+        }))
     }
 
     /// B (T) at `point` (m) for `current` (A).

@@ -465,33 +465,13 @@ impl CircularLoop {
         }
         let scale = MU_0 * current * self.radius * 0.5;
         crate::par::for_each_chunk(points, out, |ps, os| {
-            let mut blocks = ps.chunks_exact(LANES);
-            let mut outs = os.chunks_exact_mut(LANES);
-            for (pb, ob) in (&mut blocks).zip(&mut outs) {
-                let fast = <&[[f64; 3]; LANES]>::try_from(pb).ok().and_then(|pb| {
-                    let (b, ok) = loop_lanes(pb, self.radius);
-                    let finite = pb.iter().flatten().all(|c| c.is_finite());
-                    (finite && ok.iter().all(|&k| k)).then_some(b)
-                });
-                match fast {
-                    Some(b) => {
-                        for (o, bi) in ob.iter_mut().zip(&b) {
-                            *o = [bi[0] * scale, bi[1] * scale, bi[2] * scale];
-                        }
-                    }
-                    // a point of this block is on the wire or not finite:
-                    // the single-point path names the first one
-                    None => {
-                        for (o, p) in ob.iter_mut().zip(pb) {
-                            *o = self.field(*p, current)?;
-                        }
-                    }
-                }
-            }
-            for (o, p) in outs.into_remainder().iter_mut().zip(blocks.remainder()) {
-                *o = self.field(*p, current)?;
-            }
-            Ok(())
+            pulp::Arch::new().dispatch(LoopChunk {
+                lp: self,
+                current,
+                scale,
+                ps,
+                os,
+            })
         })
     }
 
@@ -510,5 +490,51 @@ impl CircularLoop {
             Kernel::Field(b) => Ok(expansion_from_jets(&b.map(|c| c * scale))),
             Kernel::OnWire(d) => Err(self.on_wire(point, d)),
         }
+    }
+}
+
+/// One chunk of [`CircularLoop::field_at_points`] in blocks of [`LANES`]
+/// points, run with the processor's vector instructions.
+struct LoopChunk<'a> {
+    lp: &'a CircularLoop,
+    current: f64,
+    scale: f64,
+    ps: &'a [[f64; 3]],
+    os: &'a mut [[f64; 3]],
+}
+
+impl pulp::WithSimd for LoopChunk<'_> {
+    type Output = Result<(), LevitationError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let (lp, current, scale) = (self.lp, self.current, self.scale);
+        let mut blocks = self.ps.chunks_exact(LANES);
+        let mut outs = self.os.chunks_exact_mut(LANES);
+        for (pb, ob) in (&mut blocks).zip(&mut outs) {
+            let fast = <&[[f64; 3]; LANES]>::try_from(pb).ok().and_then(|pb| {
+                let (b, ok) = loop_lanes(pb, lp.radius);
+                let finite = pb.iter().flatten().all(|c| c.is_finite());
+                (finite && ok.iter().all(|&k| k)).then_some(b)
+            });
+            match fast {
+                Some(b) => {
+                    for (o, bi) in ob.iter_mut().zip(&b) {
+                        *o = [bi[0] * scale, bi[1] * scale, bi[2] * scale];
+                    }
+                }
+                // a point of this block is on the wire or not finite:
+                // the single-point path names the first one
+                None => {
+                    for (o, p) in ob.iter_mut().zip(pb) {
+                        *o = lp.field(*p, current)?;
+                    }
+                }
+            }
+        }
+        for (o, p) in outs.into_remainder().iter_mut().zip(blocks.remainder()) {
+            *o = lp.field(*p, current)?;
+        }
+        Ok(())
     }
 }

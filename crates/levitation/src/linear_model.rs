@@ -72,12 +72,16 @@ pub(crate) fn mat3_mul(a: &Rotation, b: &Rotation) -> Rotation {
     c
 }
 
+#[inline]
 pub(crate) fn mat3_vec(a: &Rotation, v: [f64; 3]) -> [f64; 3] {
-    [0, 1, 2].map(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
+    let row = |i: usize| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2];
+    [row(0), row(1), row(2)]
 }
 
+#[inline]
 pub(crate) fn mat3_t_vec(a: &Rotation, v: [f64; 3]) -> [f64; 3] {
-    [0, 1, 2].map(|i| a[0][i] * v[0] + a[1][i] * v[1] + a[2][i] * v[2])
+    let column = |i: usize| a[0][i] * v[0] + a[1][i] * v[1] + a[2][i] * v[2];
+    [column(0), column(1), column(2)]
 }
 
 /// The expansion expressed in a frame whose axes are the rows of `r`

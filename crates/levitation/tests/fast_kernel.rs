@@ -250,3 +250,68 @@ fn extreme_radii_use_the_generic_kernel() {
         assert!(norm(d) <= 1e-13 * norm(unit), "{a}: {b:?} vs {unit:?}");
     }
 }
+
+/// [`CoilArray::field_at_points`] evaluates blocks of eight points per coil
+/// with the vectorized kernel for filaments and point by point for thick
+/// windings: it equals the sum of the coils' single-point fields (1e-15
+/// relative to the largest coil contribution at the point, the rounding of
+/// the sum), on both sides of the parallel threshold and with a remainder,
+/// and reports the first point on a wire.
+#[test]
+fn array_batch_equals_single_points_and_reports_first_wire_point() {
+    use ambkit_levitation::CoilArray;
+    let filament = |name: &str, a: f64, centre: [f64; 3], axis: [f64; 3]| {
+        let pose = Pose::from_axis(centre, axis).unwrap();
+        Coil::new(name, Winding::Filament { radius: a }, 3, 1e3, pose).unwrap()
+    };
+    let thick = Coil::new(
+        "thick",
+        Winding::Rectangular {
+            inner_radius: 0.02,
+            outer_radius: 0.03,
+            height: 0.01,
+        },
+        100,
+        1e3,
+        Pose::from_axis([0.0, 0.0, -0.08], [0.0, 0.0, 1.0]).unwrap(),
+    )
+    .unwrap();
+    let array = CoilArray::new(vec![
+        filament("a", 0.05, [0.0; 3], [0.0, 0.0, 1.0]),
+        thick,
+        filament("b", 0.02, [0.06, 0.01, 0.0], [0.6, 0.0, 0.8]),
+    ])
+    .unwrap();
+    let currents = [2.0, -1.5, 0.7];
+    for n in [7, 4096 + 13] {
+        let pts: Vec<[f64; 3]> = (0..n)
+            .map(|k| {
+                let t = k as f64 * 0.618_033_988_749_895;
+                let f = t.fract();
+                point(0.12 * f, 7.0 * t, 0.04 * (2.0 * (3.0 * t).fract() - 1.0))
+            })
+            .collect();
+        let mut out = vec![[0.0; 3]; n];
+        array.field_at_points(&pts, &currents, &mut out).unwrap();
+        for (p, o) in pts.iter().zip(&out) {
+            let mut want = [0.0; 3];
+            let mut scale = 0.0_f64;
+            for (c, &i) in array.coils().iter().zip(&currents) {
+                let b = c.field(*p, i).unwrap();
+                scale = scale.max(norm(b));
+                for k in 0..3 {
+                    want[k] += b[k];
+                }
+            }
+            let d = [0, 1, 2].map(|i| o[i] - want[i]);
+            assert!(norm(d) <= 1e-15 * scale, "{p:?}: {o:?} vs {want:?}");
+        }
+        let mut bad = pts.clone();
+        bad[n - 5] = [0.05, 0.0, 0.0];
+        bad[n - 1] = [0.0, 0.05, 0.0];
+        match array.field_at_points(&bad, &currents, &mut out) {
+            Err(LevitationError::OnWire { point, .. }) => assert_eq!(point, [0.05, 0.0, 0.0]),
+            other => panic!("{other:?}"),
+        }
+    }
+}

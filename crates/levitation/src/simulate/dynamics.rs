@@ -94,7 +94,7 @@ pub fn rotation_to_quaternion(r: &Rotation) -> [f64; 4] {
 #[inline]
 pub fn normalized(q: [f64; 4]) -> [f64; 4] {
     let n = q.iter().map(|c| c * c).sum::<f64>().sqrt();
-    q.map(|c| c / n)
+    [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
 }
 
 /// The 3-2-1 Euler angles `[theta_x, theta_y, theta_z]` of an inertial-to-body

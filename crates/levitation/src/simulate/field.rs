@@ -518,26 +518,39 @@ fn expansion_from(
     e
 }
 
-/// Largest order of the local Taylor jet ([`LocalJet`]).
-pub const JET_ORDER: usize = 4;
-/// Monomials of total degree <= [`JET_ORDER`] in three variables.
+/// Order of the local Taylor jet of the scalar potential ([`LocalJet`]):
+/// the field B = -grad Phi to order 4 and its third derivatives to order 1.
+pub const JET_ORDER: usize = 5;
+/// Order of the field jet taken from the fit (one less than the potential's).
+const FIELD_ORDER: usize = JET_ORDER - 1;
+/// Monomials of total degree <= [`FIELD_ORDER`] in three variables.
 const JET_TERMS: usize = 35;
+/// Monomials of total degree <= [`JET_ORDER`] (the potential's derivatives
+/// at the centre, the constant term unused).
+const POTENTIAL_TERMS: usize = 56;
 /// The jet is re-centred when the point moves farther than this fraction of
 /// the fit radius from its centre (bounds the truncation error for fits of
-/// degree above [`JET_ORDER`]; see [`LocalJet`]).
+/// degree above [`FIELD_ORDER`]; see [`LocalJet`]).
 pub const JET_RECENTER: f64 = 0.05;
 
-/// The jet's monomials in the order of `exponents(JET_ORDER)` (by total
-/// degree), as a constant table.
-const JET_EXPS: [[usize; 3]; JET_TERMS] = {
-    let mut out = [[0usize; 3]; JET_TERMS];
+/// Position of the exponent `e` in the degree-ordered monomial list of
+/// [`exponents`] (total degree, then the x power falling, then the y power).
+const fn monomial_index(e: [usize; 3]) -> usize {
+    let t = e[0] + e[1] + e[2];
+    let r = t - e[0];
+    t * (t + 1) * (t + 2) / 6 + r * (r + 1) / 2 + (r - e[1])
+}
+
+/// The degree-ordered monomials of total degree <= `D` as a constant table.
+const fn exponent_table<const N: usize>() -> [[usize; 3]; N] {
+    let mut out = [[0usize; 3]; N];
     let mut n = 0;
     let mut total = 0;
-    while total <= JET_ORDER {
+    while n < N {
         let mut a = total as isize;
-        while a >= 0 {
+        while a >= 0 && n < N {
             let mut b = (total - a as usize) as isize;
-            while b >= 0 {
+            while b >= 0 && n < N {
                 out[n] = [a as usize, b as usize, total - a as usize - b as usize];
                 n += 1;
                 b -= 1;
@@ -547,34 +560,78 @@ const JET_EXPS: [[usize; 3]; JET_TERMS] = {
         total += 1;
     }
     out
+}
+
+/// The field jet's monomials (degree <= 4), degree-ordered.
+const JET_EXPS: [[usize; 3]; JET_TERMS] = exponent_table::<JET_TERMS>();
+/// The potential jet's monomials (degree <= 5), degree-ordered.
+const POTENTIAL_EXPS: [[usize; 3]; POTENTIAL_TERMS] = exponent_table::<POTENTIAL_TERMS>();
+
+/// Rows of the four evaluation blocks (the potential's derivatives of order
+/// 1, 2, 3, 4) and their padded widths (for whole vector operations).
+const BLOCK_ROWS: [usize; 4] = [3, 6, 10, 15];
+const BLOCK_WIDTH: [usize; 4] = [4, 6, 10, 16];
+/// Monomials `w^gamma` a derivative of order `k` needs (`|gamma| <= 5 - k`).
+const BLOCK_LEN: [usize; 4] = [35, 20, 10, 4];
+/// Start of each block in the packed array, stored monomial-major
+/// (`[gamma][row]`), so one evaluation is a sequence of independent
+/// row-vector updates.
+const BLOCK_START: [usize; 4] = [0, 4 * 35, 4 * 35 + 6 * 20, 4 * 35 + 6 * 20 + 10 * 10];
+/// Length of the packed array.
+const JET_PACKED: usize = 4 * 35 + 6 * 20 + 10 * 10 + 16 * 4;
+
+/// For every packed entry, the potential derivative it holds: entry
+/// `(gamma, row)` of block `k` is `d^(beta + gamma) Phi` for the `row`-th
+/// derivative `beta` of order `k + 1`; padding points at the constant term
+/// (kept zero).
+const GATHER: [u8; JET_PACKED] = {
+    let mut g = [0u8; JET_PACKED];
+    let mut k = 0;
+    while k < 4 {
+        let first = monomial_index([k + 1, 0, 0]);
+        let mut gamma = 0;
+        while gamma < BLOCK_LEN[k] {
+            let mut row = 0;
+            while row < BLOCK_ROWS[k] {
+                let b = POTENTIAL_EXPS[first + row];
+                let c = JET_EXPS[gamma];
+                g[BLOCK_START[k] + gamma * BLOCK_WIDTH[k] + row] =
+                    monomial_index([b[0] + c[0], b[1] + c[1], b[2] + c[2]]) as u8;
+                row += 1;
+            }
+            gamma += 1;
+        }
+        k += 1;
+    }
+    g
 };
 
-/// Derivative multi-indices of the 20 columns of [`MonomialTable`] rows.
-const COLUMNS: [[usize; 3]; 20] = [
-    [0, 0, 0],
-    [1, 0, 0],
-    [0, 1, 0],
-    [0, 0, 1],
-    [2, 0, 0],
-    [1, 1, 0],
-    [1, 0, 1],
-    [0, 2, 0],
-    [0, 1, 1],
-    [0, 0, 2],
-    [3, 0, 0],
-    [2, 1, 0],
-    [2, 0, 1],
-    [1, 2, 0],
-    [1, 1, 1],
-    [1, 0, 2],
-    [0, 3, 0],
-    [0, 2, 1],
-    [0, 1, 2],
-    [0, 0, 3],
-];
+/// Derivative multi-indices of the 20 columns of [`MonomialTable`] rows
+/// (value, first, second and third derivatives: the degree-ordered
+/// monomials of degree <= 3).
+const COLUMNS: [[usize; 3]; 20] = exponent_table::<20>();
 
-/// One term of the Taylor shift of [`LocalJet::build`]: jet coefficient
-/// `beta` gets fitted coefficient `alpha` times `factor * u0^gamma`.
+/// `FIELD_COLUMN[i][q]`: the potential derivative whose negative is column
+/// `q` of field component `i` (`d^q B_i = -d^(q + e_i) Phi`).
+const FIELD_COLUMN: [[u8; 20]; 3] = {
+    let mut t = [[0u8; 20]; 3];
+    let mut i = 0;
+    while i < 3 {
+        let mut q = 0;
+        while q < 20 {
+            let mut e = COLUMNS[q];
+            e[i] += 1;
+            t[i][q] = monomial_index(e) as u8;
+            q += 1;
+        }
+        i += 1;
+    }
+    t
+};
+
+/// One term of the Taylor shift of [`LocalJet::recenter`]: field-jet
+/// coefficient `beta` gets fitted coefficient `alpha` times
+/// `factor * u0^gamma`.
 #[derive(Debug, Clone, Copy)]
 struct ShiftTerm {
     beta: usize,
@@ -583,47 +640,14 @@ struct ShiftTerm {
     factor: f64,
 }
 
-/// Number of jet monomials that a derivative column of order `k` needs
-/// (`|gamma| <= JET_ORDER - k`: the first entries of the degree-ordered list).
-const JET_LEN: [usize; 4] = [35, 20, 10, 4];
-/// The packed evaluation layout: four blocks, one per derivative order `k`
-/// (rows: component `i` times the columns of that order; `JET_LEN[k]`
-/// monomials), each stored monomial-major (`[gamma][row]`) so that one
-/// evaluation is a sequence of independent row-vector updates.
-/// Start of each block in the packed array (rows 3, 9, 18, 30, the first
-/// padded to 4 and the second to 10 for pairwise vector operations).
-const BLOCK_START: [usize; 4] = [0, 4 * 35, 4 * 35 + 10 * 20, 4 * 35 + 10 * 20 + 18 * 10];
-/// Length of the packed array.
-const JET_PACKED: usize = 4 * 35 + 10 * 20 + 18 * 10 + 30 * 4;
-
-/// Spreads the combined coefficients into one block of the packed layout:
-/// row `i * C + c` (component `i`, column `first + c`), monomial `g`.
-#[inline(always)]
-fn spread_block<const L: usize, const C: usize, const S: usize>(
-    packed: &mut [f64; JET_PACKED],
-    start: usize,
-    first: usize,
-    coef: &[f64; 144],
-    alpha: &[[u8; JET_TERMS]; 20],
-    factor: &[[f64; JET_TERMS]; 20],
-) {
-    let Some(block) = packed.get_mut(start..start + L * S) else {
-        return;
-    };
-    for (g, row) in block.chunks_exact_mut(S).enumerate() {
-        for c in 0..C {
-            let col = (first + c) % 20;
-            let (k, f) = (
-                usize::from(alpha[col][g % JET_TERMS]) & 63,
-                factor[col][g % JET_TERMS],
-            );
-            for i in 0..3 {
-                if let Some(r) = row.get_mut(i * C + c) {
-                    *r = coef[i * JET_TERMS + k] * f;
-                }
-            }
-        }
-    }
+/// One term of the potential from the field jet: `d^alpha Phi` gets
+/// `factor` times the field-jet coefficient `source` (`i * JET_TERMS + beta`
+/// with `alpha = beta + e_i`).
+#[derive(Debug, Clone, Copy)]
+struct PotentialTerm {
+    alpha: usize,
+    source: usize,
+    factor: f64,
 }
 
 /// `acc[r] += sum_g block[g][r] mono[g]` over one block.
@@ -644,92 +668,71 @@ fn block_update<const L: usize, const S: usize>(
     acc
 }
 
-/// The combined field about a centre `c` as its Taylor polynomial of order
-/// [`JET_ORDER`] in `w = p - c` (physical units), for the currents held over
-/// a controller sample. Every coil's fitted polynomial is re-expanded about
-/// the centre by an exact Taylor shift
-/// (`e_beta = sum_alpha c_alpha C(alpha, beta) u0^(alpha - beta)`) when the
-/// core has moved more than [`JET_RECENTER`] fit radii; at every sample the
-/// coil jets are combined with the new currents, and at every point of the
-/// sample interval the jet is evaluated: the 20 derivative
-/// columns of B (value, `[dB]`, `B_(ij)k`, third derivatives) per component
-/// as short dot products, about 600 multiply-adds, instead of the full fitted
-/// polynomial with its derivative table.
+/// The combined field about a centre `c` as the Taylor polynomial of its
+/// scalar potential (`B = -grad Phi`) of order [`JET_ORDER`] in `w = p - c`
+/// (physical units), for the currents held over a controller sample.
 ///
-/// For fits of degree <= [`JET_ORDER`] the jet is the fitted polynomial
-/// itself (exact). For higher degrees it drops the shifted terms of degree 5
-/// and more; with the point kept within [`JET_RECENTER`] times the fit radius
-/// of the centre (re-centred otherwise) the dropped part of a derivative of
-/// order `j` is of relative size about `(|w| / rho)^(5 - j)` (`rho`: the
-/// distance over which the field varies, at least the fit radius): for the
-/// example array's degree-6 fit about 1e-10 (B), 1e-7 (`[dB]`), 2e-5
-/// (`B_(ij)k`) and 1e-3 (third derivatives, which only enter the finite-size
-/// force term), all below the accepted fit errors (unit tests).
+/// Every coil's fitted polynomial is re-expanded about the centre by an
+/// exact Taylor shift (`e_beta = sum_alpha c_alpha C(alpha, beta)
+/// u0^(alpha - beta)`) to order 4 when the core has moved more than
+/// [`JET_RECENTER`] fit radii; the field jet is then turned into the
+/// potential's derivatives `d^alpha Phi(c)` (`|alpha| <= 5`), each the mean
+/// of the field-jet coefficients it appears in (`d^alpha Phi = -d^(alpha -
+/// e_i) B_i` for every `i` with `alpha_i > 0`): the curl-free part of the
+/// fit. A field that is a gradient is carried exactly; the fit's curl, at the
+/// level of its error, is dropped. Storing the potential rather than three
+/// field components halves the work: at every sample the 55 derivatives are
+/// combined with the new currents, and at every point of the sample interval
+/// the 34 distinct derivatives of orders 1 to 4 (B, `[dB]`, `B_(ij)k` and
+/// the third derivatives, all symmetric) are evaluated as short dot
+/// products, about 420 multiply-adds.
+///
+/// For fits of degree <= [`FIELD_ORDER`] the jet is the (curl-free part of
+/// the) fitted polynomial itself. For higher degrees it drops the shifted
+/// terms of degree 5 and more; with the point kept within [`JET_RECENTER`]
+/// times the fit radius of the centre (re-centred otherwise) the dropped
+/// part of a derivative of order `j` is of relative size about
+/// `(|w| / rho)^(5 - j)` (`rho`: the distance over which the field varies,
+/// at least the fit radius): for the example array's degree-6 fit about
+/// 1e-10 (B), 1e-7 (`[dB]`), 2e-5 (`B_(ij)k`) and 1e-3 (third derivatives,
+/// which only enter the finite-size force term), all below the accepted fit
+/// errors (unit tests).
 #[derive(Debug, Clone)]
 pub(crate) struct LocalJet {
     center: [f64; 3],
-    /// Per coil, the physical Taylor coefficients per ampere about `center`
-    /// (component-major).
-    coil_coef: Vec<[f64; 3 * JET_TERMS]>,
+    /// Per coil, the potential's derivatives per ampere at `center`
+    /// (`[alpha]`, degree-ordered, the constant term zero).
+    coil_potential: Vec<[f64; POTENTIAL_TERMS]>,
     /// The held currents (A).
     currents: Vec<f64>,
-    /// The packed evaluation layout (see [`BLOCK_START`]): the coefficient
-    /// of `w^gamma` in derivative column `beta` of component `i`.
+    /// The packed evaluation layout (see [`BLOCK_START`] and [`GATHER`]).
     packed: Box<[f64; JET_PACKED]>,
-    /// For derivative column `beta` and jet monomial `gamma`: the jet
-    /// coefficient index of `beta + gamma` and the derivative factor
-    /// `(beta + gamma)! / gamma!` (the spread into the packed layout).
-    alpha: Box<[[u8; JET_TERMS]; 20]>,
-    factor: Box<[[f64; JET_TERMS]; 20]>,
-    /// The combined coefficients, component-major (`i * JET_TERMS + alpha`),
-    /// padded to 144 so that the spread's indices (`i < 3`, 6-bit `alpha`)
-    /// need no bounds checks.
-    coef: [f64; 144],
-    exps: Vec<[usize; 3]>,
     shift: Vec<ShiftTerm>,
+    potential: Vec<PotentialTerm>,
+    /// The fit's coefficients coil-minor (`[(i * N + alpha) * m + n]`), so
+    /// that one Taylor-shift term updates all coils at once.
+    fit_by_coil: Vec<f64>,
+    /// The shifted field jets, coil-minor (`[(i * JET_TERMS + beta) * m + n]`).
+    field_by_coil: Vec<f64>,
     /// `u0^gamma` over the fit's monomials.
     mono: Vec<f64>,
     valid: bool,
 }
 
+/// `a! / (a - b)!`.
 fn falling(a: usize, b: usize) -> f64 {
-    // a! / (a - b)!
     (a - b + 1..=a).map(|k| k as f64).product()
-}
-
-fn order_of(column: usize) -> usize {
-    match column {
-        0 => 0,
-        1..=3 => 1,
-        4..=9 => 2,
-        _ => 3,
-    }
 }
 
 impl LocalJet {
     pub(crate) fn new(fit: &FittedField) -> Self {
-        let exps = exponents(JET_ORDER);
-        let index = |e: [usize; 3]| exps.iter().position(|x| *x == e);
-        let mut alpha_tab = Box::new([[0u8; JET_TERMS]; 20]);
-        let mut factor_tab = Box::new([[0.0; JET_TERMS]; 20]);
-        for (beta, b) in COLUMNS.iter().enumerate() {
-            for gamma in 0..JET_LEN[order_of(beta)] {
-                let g = exps[gamma];
-                let a = [b[0] + g[0], b[1] + g[1], b[2] + g[2]];
-                if let Some(alpha) = index(a) {
-                    alpha_tab[beta][gamma] = alpha as u8;
-                    factor_tab[beta][gamma] =
-                        falling(a[0], b[0]) * falling(a[1], b[1]) * falling(a[2], b[2]);
-                }
-            }
-        }
         let fit_index = |e: [usize; 3]| fit.exponents.iter().position(|x| *x == e);
         let binom = |a: usize, b: usize| falling(a, b) / falling(b, b);
         let mut shift = Vec::new();
         // Gamma-major order: consecutive terms feed different coefficients
         // (no dependency chain on one accumulator).
         for (gamma, g) in fit.exponents.iter().enumerate() {
-            for (beta, b) in exps.iter().enumerate() {
+            for (beta, b) in JET_EXPS.iter().enumerate() {
                 let a = [b[0] + g[0], b[1] + g[1], b[2] + g[2]];
                 if let Some(alpha) = fit_index(a) {
                     shift.push(ShiftTerm {
@@ -741,25 +744,47 @@ impl LocalJet {
                 }
             }
         }
+        let mut potential = Vec::new();
+        for (alpha, a) in POTENTIAL_EXPS.iter().enumerate().skip(1) {
+            let sources: Vec<usize> = (0..3).filter(|&i| a[i] > 0).collect();
+            for &i in &sources {
+                let mut b = *a;
+                b[i] -= 1;
+                let beta_factorial =
+                    falling(b[0], b[0]) * falling(b[1], b[1]) * falling(b[2], b[2]);
+                potential.push(PotentialTerm {
+                    alpha,
+                    source: i * JET_TERMS + monomial_index(b),
+                    factor: -beta_factorial / sources.len() as f64,
+                });
+            }
+        }
+        let (m, nm) = (fit.coils(), fit.exponents.len());
+        let mut fit_by_coil = vec![0.0; 3 * nm * m];
+        for (n, c) in fit.coefficients.iter().enumerate() {
+            for (k, &v) in c.iter().enumerate().take(3 * nm) {
+                fit_by_coil[k * m + n] = v;
+            }
+        }
         Self {
             center: [0.0; 3],
-            coil_coef: vec![[0.0; 3 * JET_TERMS]; fit.coils()],
+            coil_potential: vec![[0.0; POTENTIAL_TERMS]; fit.coils()],
+            fit_by_coil,
+            field_by_coil: vec![0.0; 3 * JET_TERMS * m],
             currents: vec![0.0; fit.coils()],
             packed: Box::new([0.0; JET_PACKED]),
-            alpha: alpha_tab,
-            factor: factor_tab,
-            coef: [0.0; 144],
-            exps,
             shift,
+            potential,
             mono: vec![0.0; fit.exponents.len()],
             valid: false,
         }
     }
 
     /// Re-centres the jet at `center` (m): the exact Taylor coefficients of
-    /// every coil's fitted polynomial about `center` up to [`JET_ORDER`]
+    /// every coil's fitted polynomial about `center` up to [`FIELD_ORDER`]
     /// (normalized coordinates, binomials per axis), scaled to physical
-    /// units. Then combines them with the held currents.
+    /// units and turned into the potential's derivatives. Then combines them
+    /// with the held currents.
     pub(crate) fn recenter(&mut self, fit: &FittedField, center: [f64; 3]) {
         let nm = fit.exponents.len();
         let u0 = center.map(|c| c / fit.radius);
@@ -772,25 +797,26 @@ impl LocalJet {
         for (m, e) in self.mono.iter_mut().zip(&fit.exponents) {
             *m = pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
         }
-        let mut scale = [1.0; JET_ORDER + 1];
-        for k in 1..=JET_ORDER {
+        let mut scale = [1.0; FIELD_ORDER + 1];
+        for k in 1..=FIELD_ORDER {
             scale[k] = scale[k - 1] / fit.radius;
         }
-        for (out, c) in self.coil_coef.iter_mut().zip(&fit.coefficients) {
-            let mut coef = [[0.0; JET_TERMS]; 3];
-            let (c0, rest) = c.split_at(nm);
-            let (c1, c2) = rest.split_at(nm);
-            for p in &self.shift {
-                let f = p.factor * self.mono[p.gamma];
-                coef[0][p.beta] += c0[p.alpha] * f;
-                coef[1][p.beta] += c1[p.alpha] * f;
-                coef[2][p.beta] += c2[p.alpha] * f;
-            }
-            for (k, e) in self.exps.iter().enumerate() {
+        let m = self.coil_potential.len();
+        pulp::Arch::new().dispatch(ShiftJet {
+            shift: &self.shift,
+            mono: &self.mono,
+            fit_by_coil: &self.fit_by_coil,
+            field: &mut self.field_by_coil,
+            coils: m,
+            monomials: nm,
+        });
+        let field = &self.field_by_coil;
+        for (n, out) in self.coil_potential.iter_mut().enumerate() {
+            *out = [0.0; POTENTIAL_TERMS];
+            for t in &self.potential {
+                let e = JET_EXPS[t.source % JET_TERMS];
                 let s = scale[e[0] + e[1] + e[2]];
-                for i in 0..3 {
-                    out[i * JET_TERMS + k] = coef[i][k] * s;
-                }
+                out[t.alpha] += t.factor * s * field[t.source * m + n];
             }
         }
         self.center = center;
@@ -800,8 +826,8 @@ impl LocalJet {
 
     /// Holds `currents` (A) from now on: re-centres at `center` (m) if the
     /// jet is stale or `center` is beyond [`JET_RECENTER`] fit radii, and
-    /// combines the coil coefficients with the currents (about 1400 flops
-    /// for eight coils).
+    /// combines the coil potentials with the currents (about 860 flops for
+    /// eight coils).
     pub(crate) fn set_currents(&mut self, fit: &FittedField, currents: &[f64], center: [f64; 3]) {
         self.currents.copy_from_slice(currents);
         if self.needs_recenter(fit, center) {
@@ -817,24 +843,16 @@ impl LocalJet {
         !self.valid || d2 > lim * lim
     }
 
-    /// The combined coefficients spread into the dot-product layout.
+    /// The combined potential gathered into the dot-product layout.
     fn combine(&mut self) {
-        let mut coef = [0.0; 3 * JET_TERMS];
-        for (c, &i) in self.coil_coef.iter().zip(&self.currents) {
-            for (o, &v) in coef.iter_mut().zip(c) {
-                *o += i * v;
-            }
-        }
-        self.coef[..3 * JET_TERMS].copy_from_slice(&coef);
-        let padded = &self.coef;
-        let (a, f, p) = (&*self.alpha, &*self.factor, &mut *self.packed);
-        spread_block::<35, 1, 4>(p, BLOCK_START[0], 0, padded, a, f);
-        spread_block::<20, 3, 10>(p, BLOCK_START[1], 1, padded, a, f);
-        spread_block::<10, 6, 18>(p, BLOCK_START[2], 4, padded, a, f);
-        spread_block::<4, 10, 30>(p, BLOCK_START[3], 10, padded, a, f);
+        pulp::Arch::new().dispatch(CombineJet {
+            coil_potential: &self.coil_potential,
+            currents: &self.currents,
+            packed: &mut self.packed,
+        });
     }
 
-    /// The 20 derivative columns per component (the layout of
+    /// The 20 derivative columns per field component (the layout of
     /// [`MonomialTable`] rows, physical units) at `p` (m), re-centring the
     /// jet first when `p` is farther than [`JET_RECENTER`] fit radii from its
     /// centre (or the jet is stale).
@@ -847,29 +865,10 @@ impl LocalJet {
             p[1] - self.center[1],
             p[2] - self.center[2],
         ];
-        let mut pw = [[1.0; JET_ORDER + 1]; 3];
-        for c in 0..3 {
-            for k in 1..=JET_ORDER {
-                pw[c][k] = pw[c][k - 1] * w[c];
-            }
-        }
-        let mut mono = [0.0; JET_TERMS];
-        for (m, e) in mono.iter_mut().zip(&JET_EXPS) {
-            *m = pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
-        }
-        let p = &*self.packed;
-        let b0 = block_update::<35, 4>(p, BLOCK_START[0], &mono);
-        let b1 = block_update::<20, 10>(p, BLOCK_START[1], &mono);
-        let b2 = block_update::<10, 18>(p, BLOCK_START[2], &mono);
-        let b3 = block_update::<4, 30>(p, BLOCK_START[3], &mono);
-        let mut acc = [[0.0; 20]; 3];
-        for (i, a) in acc.iter_mut().enumerate() {
-            a[0] = b0[i];
-            a[1..4].copy_from_slice(&b1[3 * i..3 * i + 3]);
-            a[4..10].copy_from_slice(&b2[6 * i..6 * i + 6]);
-            a[10..20].copy_from_slice(&b3[10 * i..10 * i + 10]);
-        }
-        acc
+        pulp::Arch::new().dispatch(JetColumns {
+            packed: &self.packed,
+            w,
+        })
     }
 
     /// [`Self::columns_at`] as an expansion with the third derivatives.
@@ -882,6 +881,108 @@ impl LocalJet {
     ) -> FieldExpansion {
         let acc = self.columns_at(fit, p);
         expansion_from_columns(&acc, 1.0, 3, third)
+    }
+}
+
+/// [`LocalJet::combine`]: the coil potentials weighted by the currents,
+/// gathered into the packed layout, with the processor's vector instructions.
+struct CombineJet<'a> {
+    coil_potential: &'a [[f64; POTENTIAL_TERMS]],
+    currents: &'a [f64],
+    packed: &'a mut [f64; JET_PACKED],
+}
+
+impl pulp::WithSimd for CombineJet<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        // 64 entries: a 6-bit index needs no bounds check.
+        let mut phi = [0.0; 64];
+        for (c, &i) in self.coil_potential.iter().zip(self.currents) {
+            for (o, &v) in phi.iter_mut().zip(c) {
+                *o += i * v;
+            }
+        }
+        for (o, &g) in self.packed.iter_mut().zip(&GATHER) {
+            *o = phi[usize::from(g) & 63];
+        }
+    }
+}
+
+/// The Taylor shift of [`LocalJet::recenter`] for all coils at once
+/// (coil-minor layouts), with the processor's vector instructions.
+struct ShiftJet<'a> {
+    shift: &'a [ShiftTerm],
+    mono: &'a [f64],
+    fit_by_coil: &'a [f64],
+    field: &'a mut [f64],
+    coils: usize,
+    monomials: usize,
+}
+
+impl pulp::WithSimd for ShiftJet<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let (m, nm) = (self.coils, self.monomials);
+        self.field.iter_mut().for_each(|v| *v = 0.0);
+        for p in self.shift {
+            let f = p.factor * self.mono[p.gamma];
+            for i in 0..3 {
+                let src = &self.fit_by_coil[(i * nm + p.alpha) * m..][..m];
+                let dst = &mut self.field[(i * JET_TERMS + p.beta) * m..][..m];
+                for (d, &v) in dst.iter_mut().zip(src) {
+                    *d += f * v;
+                }
+            }
+        }
+    }
+}
+
+/// One evaluation of the jet's derivative columns at `w` (see
+/// [`LocalJet::columns_at`]), run with the processor's vector instructions.
+struct JetColumns<'a> {
+    packed: &'a [f64; JET_PACKED],
+    w: [f64; 3],
+}
+
+impl pulp::WithSimd for JetColumns<'_> {
+    type Output = [[f64; 20]; 3];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let w = self.w;
+        // w^k / k!, so that the jet's entries need no factorials.
+        const INVERSE: [f64; FIELD_ORDER + 1] = [1.0, 1.0, 0.5, 1.0 / 3.0, 0.25];
+        let mut pw = [[1.0; FIELD_ORDER + 1]; 3];
+        for c in 0..3 {
+            for k in 1..=FIELD_ORDER {
+                pw[c][k] = pw[c][k - 1] * w[c] * INVERSE[k];
+            }
+        }
+        let mut mono = [0.0; JET_TERMS];
+        for (m, e) in mono.iter_mut().zip(&JET_EXPS) {
+            *m = pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
+        }
+        let p = self.packed;
+        let b1 = block_update::<35, 4>(p, BLOCK_START[0], &mono);
+        let b2 = block_update::<20, 6>(p, BLOCK_START[1], &mono);
+        let b3 = block_update::<10, 10>(p, BLOCK_START[2], &mono);
+        let b4 = block_update::<4, 16>(p, BLOCK_START[3], &mono);
+        let mut d = [0.0; 64];
+        d[1..4].copy_from_slice(&b1[..3]);
+        d[4..10].copy_from_slice(&b2);
+        d[10..20].copy_from_slice(&b3);
+        d[20..35].copy_from_slice(&b4[..15]);
+        let mut acc = [[0.0; 20]; 3];
+        for (a, cols) in acc.iter_mut().zip(&FIELD_COLUMN) {
+            for (v, &c) in a.iter_mut().zip(cols) {
+                *v = -d[usize::from(c) & 63];
+            }
+        }
+        acc
     }
 }
 
@@ -936,23 +1037,22 @@ mod tests {
     #![allow(clippy::unwrap_used, reason = "test")]
     use super::*;
 
-    /// Largest deviation of the jet from the full fitted polynomial over
-    /// points at up to [`JET_RECENTER`] fit radii from the jet's centre,
-    /// relative to the largest magnitude, for B, `[dB]`, `B_(ij)k` and the
-    /// third derivatives.
-    fn jet_errors(degree: usize) -> [f64; 4] {
-        let array = CoilArray::lgmss_eight_coil(0.10).unwrap();
-        let fit = FittedField::new(&array, degree, 0.02).unwrap();
+    /// Largest deviations of the jet and of the full fitted polynomial from
+    /// `reference` (the fit itself when `None`, else the exact field of the
+    /// array) over points at up to [`JET_RECENTER`] fit radii from the jet's
+    /// centre, relative to the largest magnitude, for B, `[dB]`, `B_(ij)k`
+    /// and (against the fit only) the third derivatives.
+    fn jet_errors(fit: &FittedField, exact: Option<&CoilArray>) -> ([f64; 4], [f64; 4]) {
         let currents: Vec<f64> = (0..fit.coils())
             .map(|n| 3.0 + 10.0 * (0.7 * n as f64).sin())
             .collect();
         let mut combined = vec![0.0; 3 * fit.monomials()];
         fit.combine(&currents, &mut combined);
-        let mut jet = LocalJet::new(&fit);
+        let mut jet = LocalJet::new(fit);
         let center = [0.004, -0.003, 0.005];
-        jet.set_currents(&fit, &currents, center);
+        jet.set_currents(fit, &currents, center);
         let mut table = MonomialTable::new(fit.monomials());
-        let (mut dev, mut mag) = ([0.0_f64; 4], [0.0_f64; 4]);
+        let (mut dev, mut dev_fit, mut mag) = ([0.0_f64; 4], [0.0_f64; 4], [0.0_f64; 4]);
         for k in 0..40 {
             let (a, b) = (0.9 * k as f64, 2.3 * k as f64);
             let rho = JET_RECENTER * fit.radius() * (0.25 + 0.75 * ((k % 4) as f64 / 3.0));
@@ -960,60 +1060,109 @@ mod tests {
             let p = [0, 1, 2].map(|c| center[c] + 0.999 * rho * dir[c]);
             let mut t_jet = [[[[0.0; 3]; 3]; 3]; 3];
             let mut t_fit = [[[[0.0; 3]; 3]; 3]; 3];
-            let e_jet = jet.expansion_at(&fit, p, Some(&mut t_jet));
+            let e_jet = jet.expansion_at(fit, p, Some(&mut t_jet));
             let e_fit = fit.expansion_at(&combined, p, &mut table, 3, Some(&mut t_fit));
+            let (e_ref, t_ref) = match exact {
+                None => (e_fit, Some(t_fit)),
+                Some(array) => (
+                    crate::simulate::wrench::exact_expansion(array, p, &currents).unwrap(),
+                    None,
+                ),
+            };
+            let mut note = |q: usize, x: f64, y: f64, r: f64| {
+                dev[q] = dev[q].max((x - r).abs());
+                dev_fit[q] = dev_fit[q].max((y - r).abs());
+                mag[q] = mag[q].max(r.abs());
+            };
             for i in 0..3 {
-                dev[0] = dev[0].max((e_jet.b[i] - e_fit.b[i]).abs());
-                mag[0] = mag[0].max(e_fit.b[i].abs());
+                note(0, e_jet.b[i], e_fit.b[i], e_ref.b[i]);
                 for j in 0..3 {
-                    dev[1] = dev[1].max((e_jet.gradient[i][j] - e_fit.gradient[i][j]).abs());
-                    mag[1] = mag[1].max(e_fit.gradient[i][j].abs());
+                    note(
+                        1,
+                        e_jet.gradient[i][j],
+                        e_fit.gradient[i][j],
+                        e_ref.gradient[i][j],
+                    );
                     for l in 0..3 {
-                        let (x, y) = (
+                        note(
+                            2,
                             e_jet.second_gradient[i][j][l],
                             e_fit.second_gradient[i][j][l],
+                            e_ref.second_gradient[i][j][l],
                         );
-                        dev[2] = dev[2].max((x - y).abs());
-                        mag[2] = mag[2].max(y.abs());
-                        for n in 0..3 {
-                            dev[3] = dev[3].max((t_jet[i][j][l][n] - t_fit[i][j][l][n]).abs());
-                            mag[3] = mag[3].max(t_fit[i][j][l][n].abs());
+                        if let Some(t) = &t_ref {
+                            for n in 0..3 {
+                                note(3, t_jet[i][j][l][n], t_fit[i][j][l][n], t[i][j][l][n]);
+                            }
                         }
                     }
                 }
             }
         }
-        assert!(!jet.needs_recenter(&fit, center));
-        [0, 1, 2, 3].map(|q| dev[q] / mag[q])
+        assert!(!jet.needs_recenter(fit, center));
+        let rel =
+            |d: [f64; 4]| [0, 1, 2, 3].map(|q| if mag[q] > 0.0 { d[q] / mag[q] } else { 0.0 });
+        (rel(dev), rel(dev_fit))
+    }
+
+    /// A fit that is the gradient of a quintic potential is its own jet: the
+    /// Taylor shift and the potential are exact (1e-12 relative, rounding).
+    #[test]
+    fn jet_of_a_gradient_quartic_is_exact() {
+        let array = CoilArray::lgmss_eight_coil(0.10).unwrap();
+        let mut fit = FittedField::new(&array, 4, 0.02).unwrap();
+        let n = fit.monomials();
+        let quintic = exponents(5);
+        for (c, coef) in fit.coefficients.iter_mut().enumerate() {
+            coef.iter_mut().for_each(|v| *v = 0.0);
+            for (k, a) in quintic.iter().enumerate().skip(1) {
+                let phi = 1e-3 * ((3 * c + 7 * k) as f64 * 0.61).sin();
+                for i in 0..3 {
+                    if a[i] > 0 {
+                        let mut b = *a;
+                        b[i] -= 1;
+                        coef[i * n + monomial_index(b)] -= a[i] as f64 * phi;
+                    }
+                }
+            }
+        }
+        let (e, _) = jet_errors(&fit, None);
+        println!("{e:?}");
+        assert!(e.iter().all(|&x| x < 1e-12), "{e:?}");
+    }
+
+    /// A degree-6 fit over 20 mm: the jet (the curl-free part of the fit,
+    /// truncated at order 4 in B) is as close to the exact field as the fit
+    /// itself, within 10 % of the fit's own deviation (measured: B 1.4e-6
+    /// for both, `[dB]` 3.9e-5, `B_(ij)k` 3.3e-4); and it stays within 1e-6
+    /// (B), 1e-4 (`[dB]`), 2e-3 (`B_(ij)k`) and 5e-3 (third derivatives,
+    /// which enter only the finite-size force term) of the fit (measured
+    /// 1.4e-7, 2.4e-5, 2.1e-4, 6.9e-4: the fit's curl, below its error).
+    #[test]
+    fn jet_of_a_sextic_fit_is_as_accurate_as_the_fit() {
+        let array = CoilArray::lgmss_eight_coil(0.10).unwrap();
+        let fit = FittedField::new(&array, 6, 0.02).unwrap();
+        let (e, _) = jet_errors(&fit, None);
+        println!("against the fit {e:?}");
+        assert!(
+            e[0] < 1e-6 && e[1] < 1e-4 && e[2] < 2e-3 && e[3] < 5e-3,
+            "{e:?}"
+        );
+        let (jet, own) = jet_errors(&fit, Some(&array));
+        println!("against the exact field: jet {jet:?}, fit {own:?}");
+        for q in 0..3 {
+            assert!(jet[q] <= 1.1 * own[q], "{q}: jet {jet:?} fit {own:?}");
+        }
     }
 
     /// The constant monomial table is the generated one.
     #[test]
     fn jet_monomial_table_matches_the_generated_order() {
-        assert_eq!(JET_EXPS.to_vec(), exponents(JET_ORDER));
-    }
-
-    /// A degree-4 fit is its own jet: the Taylor shift is exact (1e-12
-    /// relative, rounding of the shift).
-    #[test]
-    fn jet_of_a_quartic_fit_is_exact() {
-        let e = jet_errors(4);
-        println!("{e:?}");
-        assert!(e.iter().all(|&x| x < 1e-12), "{e:?}");
-    }
-
-    /// A degree-6 fit over 20 mm: the dropped terms of degree 5 and 6 cost
-    /// less than 1e-9 (B), 1e-6 (`[dB]`), 2e-4 (`B_(ij)k`) and 5e-3 (third
-    /// derivatives, which enter only the finite-size force term of about 6 %
-    /// of the force) relative, within the jet radius (measured about 1e-10,
-    /// 7e-8, 2e-5, 7e-4); all below the accepted fit errors.
-    #[test]
-    fn jet_of_a_sextic_fit_is_close() {
-        let e = jet_errors(6);
-        println!("{e:?}");
-        assert!(
-            e[0] < 1e-9 && e[1] < 1e-6 && e[2] < 2e-4 && e[3] < 5e-3,
-            "{e:?}"
-        );
+        assert_eq!(JET_EXPS.to_vec(), exponents(FIELD_ORDER));
+        assert_eq!(POTENTIAL_EXPS.to_vec(), exponents(JET_ORDER));
+        assert_eq!(COLUMNS.to_vec(), exponents(3));
+        for (k, e) in POTENTIAL_EXPS.iter().enumerate() {
+            assert_eq!(monomial_index(*e), k);
+        }
     }
 }

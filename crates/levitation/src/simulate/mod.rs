@@ -521,7 +521,9 @@ impl Simulator {
             });
             Ok(())
         };
-        let stats = match self.options.control {
+        // The integration runs with the widest vector instructions the
+        // processor has (detected at run time; the build stays portable).
+        let stats = pulp::Arch::new().dispatch(|| match self.options.control {
             ControlMode::DigitalLqr {
                 sample_time,
                 substeps,
@@ -535,7 +537,7 @@ impl Simulator {
                 self.options.sample_interval,
                 &mut record,
                 &mut |t| progress((t / duration).clamp(0.0, 1.0)),
-            )?,
+            ),
             _ => integrate(
                 &self.options.integrator,
                 &mut model,
@@ -545,8 +547,8 @@ impl Simulator {
                 self.options.sample_interval,
                 &mut record,
                 &mut |t| progress((t / duration).clamp(0.0, 1.0)),
-            )?,
-        };
+            ),
+        })?;
         let metrics = metrics(&samples, &model.limits, &self.options, duration);
         Ok(SimulationResult {
             scenario: scenario.name.clone(),

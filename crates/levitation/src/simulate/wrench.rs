@@ -174,7 +174,8 @@ const THIRD: [[[usize; 3]; 3]; 3] = {
 /// (value, `[dB]`, the six `B_(ij)k`, the ten third derivatives; physical
 /// units), with the symmetric contractions formed once instead of over the
 /// full tensors: the same formulas, about a third of the work. `third`
-/// includes the finite-size force term.
+/// includes the finite-size force term. Runs with the processor's vector
+/// instructions (see [`ColumnWrench`]).
 #[inline]
 pub(crate) fn expansion_wrench_columns(
     core: &MagnetCore,
@@ -182,6 +183,34 @@ pub(crate) fn expansion_wrench_columns(
     third: bool,
     r: &Rotation,
 ) -> Wrench {
+    pulp::Arch::new().dispatch(ColumnWrench {
+        core,
+        acc,
+        third,
+        r,
+    })
+}
+
+/// The arguments of [`expansion_wrench_columns`], for the dispatch to the
+/// processor's vector instructions.
+struct ColumnWrench<'a> {
+    core: &'a MagnetCore,
+    acc: &'a [[f64; 20]; 3],
+    third: bool,
+    r: &'a Rotation,
+}
+
+impl pulp::WithSimd for ColumnWrench<'_> {
+    type Output = Wrench;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Wrench {
+        column_wrench(self.core, self.acc, self.third, self.r)
+    }
+}
+
+#[inline(always)]
+fn column_wrench(core: &MagnetCore, acc: &[[f64; 20]; 3], third: bool, r: &Rotation) -> Wrench {
     let vm = core.moment();
     let m = [vm * r[0][2], vm * r[1][2], vm * r[2][2]];
     let sb = core.second_moments();
@@ -239,7 +268,8 @@ pub(crate) fn expansion_wrench_columns(
     let third_term = [w[2][1] - w[1][2], w[0][2] - w[2][0], w[1][0] - w[0][1]];
     let mxb = cross(m, b_field);
     let mxhs = cross(m, hs);
-    let torque = [0, 1, 2].map(|a| mxb[a] + 0.5 * mxhs[a] + third_term[a]);
+    let torque_at = |a: usize| mxb[a] + 0.5 * mxhs[a] + third_term[a];
+    let torque = [torque_at(0), torque_at(1), torque_at(2)];
     Wrench {
         torque: mat3_t_vec(r, torque),
         force: mat3_t_vec(r, force),
