@@ -156,9 +156,10 @@ pub(crate) fn state_derivative(
     dy: &mut [f64; STATE_LEN],
 ) {
     let f_in = crate::linear_model::mat3_vec(r, f_body);
+    let inverse_mass = 1.0 / mass;
     for i in 0..3 {
         dy[i] = y[3 + i];
-        dy[3 + i] = (f_in[i] + f_dist[i]) / mass;
+        dy[3 + i] = (f_in[i] + f_dist[i]) * inverse_mass;
     }
     dy[5] -= gravity;
     let (q0, q1, q2, q3) = (y[6], y[7], y[8], y[9]);

@@ -518,7 +518,7 @@ fn expansion_from(
     e
 }
 
-/// Order of the local Taylor jet of the scalar potential ([`LocalJet`]):
+/// Order of the local Taylor jet of the scalar potential (`LocalJet`):
 /// the field B = -grad Phi to order 4 and its third derivatives to order 1.
 pub const JET_ORDER: usize = 5;
 /// Order of the field jet taken from the fit (one less than the potential's).
@@ -530,12 +530,12 @@ const JET_TERMS: usize = 35;
 const POTENTIAL_TERMS: usize = 56;
 /// The jet is re-centred when the point moves farther than this fraction of
 /// the fit radius from its centre (bounds the truncation error for fits of
-/// degree above [`FIELD_ORDER`]; see [`LocalJet`]).
+/// degree above the field jet's order 4; see `LocalJet`).
 pub const JET_RECENTER: f64 = 0.05;
 
 /// Position of the exponent `e` in the degree-ordered monomial list of
 /// [`exponents`] (total degree, then the x power falling, then the y power).
-const fn monomial_index(e: [usize; 3]) -> usize {
+pub(crate) const fn monomial_index(e: [usize; 3]) -> usize {
     let t = e[0] + e[1] + e[2];
     let r = t - e[0];
     t * (t + 1) * (t + 2) / 6 + r * (r + 1) / 2 + (r - e[1])
@@ -578,7 +578,7 @@ const BLOCK_LEN: [usize; 4] = [35, 20, 10, 4];
 /// row-vector updates.
 const BLOCK_START: [usize; 4] = [0, 4 * 35, 4 * 35 + 6 * 20, 4 * 35 + 6 * 20 + 10 * 10];
 /// Length of the packed array.
-const JET_PACKED: usize = 4 * 35 + 6 * 20 + 10 * 10 + 16 * 4;
+pub(crate) const JET_PACKED: usize = 4 * 35 + 6 * 20 + 10 * 10 + 16 * 4;
 
 /// For every packed entry, the potential derivative it holds: entry
 /// `(gamma, row)` of block `k` is `d^(beta + gamma) Phi` for the `row`-th
@@ -609,11 +609,13 @@ const GATHER: [u8; JET_PACKED] = {
 /// Derivative multi-indices of the 20 columns of [`MonomialTable`] rows
 /// (value, first, second and third derivatives: the degree-ordered
 /// monomials of degree <= 3).
+#[cfg(test)]
 const COLUMNS: [[usize; 3]; 20] = exponent_table::<20>();
 
 /// `FIELD_COLUMN[i][q]`: the potential derivative whose negative is column
 /// `q` of field component `i` (`d^q B_i = -d^(q + e_i) Phi`).
-const FIELD_COLUMN: [[u8; 20]; 3] = {
+#[cfg(test)]
+pub(crate) const FIELD_COLUMN: [[u8; 20]; 3] = {
     let mut t = [[0u8; 20]; 3];
     let mut i = 0;
     while i < 3 {
@@ -650,22 +652,37 @@ struct PotentialTerm {
     factor: f64,
 }
 
-/// `acc[r] += sum_g block[g][r] mono[g]` over one block.
+/// `acc[r] += sum_g block[g][r] mono[g]` over one block, with two
+/// accumulators (even and odd monomials) so that consecutive updates do not
+/// wait for each other.
 #[inline(always)]
 fn block_update<const L: usize, const S: usize>(
     packed: &[f64; JET_PACKED],
     start: usize,
     mono: &[f64; JET_TERMS],
 ) -> [f64; S] {
-    let mut acc = [0.0; S];
-    for (g, &m) in mono.iter().take(L).enumerate() {
-        if let Some(row) = packed.get(start + g * S..start + (g + 1) * S) {
-            for (a, &v) in acc.iter_mut().zip(row) {
-                *a += v * m;
-            }
+    let mut even = [0.0; S];
+    let mut odd = [0.0; S];
+    let Some(block) = packed.get(start..start + L * S) else {
+        return even;
+    };
+    let mut pairs = block.chunks_exact(2 * S);
+    for (pair, m) in (&mut pairs).zip(mono.chunks_exact(2)) {
+        let (r0, r1) = pair.split_at(S);
+        for r in 0..S {
+            even[r] += r0[r] * m[0];
+            odd[r] += r1[r] * m[1];
         }
     }
-    acc
+    if let Some(&m) = mono.get(L - 1).filter(|_| L % 2 == 1) {
+        for (a, &v) in even.iter_mut().zip(pairs.remainder()) {
+            *a += v * m;
+        }
+    }
+    for (a, b) in even.iter_mut().zip(&odd) {
+        *a += b;
+    }
+    even
 }
 
 /// The combined field about a centre `c` as the Taylor polynomial of its
@@ -712,11 +729,14 @@ pub(crate) struct LocalJet {
     /// The fit's coefficients coil-minor (`[(i * N + alpha) * m + n]`), so
     /// that one Taylor-shift term updates all coils at once.
     fit_by_coil: Vec<f64>,
-    /// The shifted field jets, coil-minor (`[(i * JET_TERMS + beta) * m + n]`).
+    /// The shifted field jets, coil-minor (`[(i * JET_TERMS + beta) * m + n]`;
+    /// `m` rounded up to whole [`COIL_BLOCK`]s, like `fit_by_coil`).
     field_by_coil: Vec<f64>,
     /// `u0^gamma` over the fit's monomials.
     mono: Vec<f64>,
     valid: bool,
+    /// The processor's vector instructions, detected once.
+    arch: pulp::Arch,
 }
 
 /// `a! / (a - b)!`.
@@ -729,10 +749,10 @@ impl LocalJet {
         let fit_index = |e: [usize; 3]| fit.exponents.iter().position(|x| *x == e);
         let binom = |a: usize, b: usize| falling(a, b) / falling(b, b);
         let mut shift = Vec::new();
-        // Gamma-major order: consecutive terms feed different coefficients
-        // (no dependency chain on one accumulator).
-        for (gamma, g) in fit.exponents.iter().enumerate() {
-            for (beta, b) in JET_EXPS.iter().enumerate() {
+        // Beta-major order: the terms of one jet coefficient are consecutive,
+        // so each is summed in registers over a block of coils.
+        for (beta, b) in JET_EXPS.iter().enumerate() {
+            for (gamma, g) in fit.exponents.iter().enumerate() {
                 let a = [b[0] + g[0], b[1] + g[1], b[2] + g[2]];
                 if let Some(alpha) = fit_index(a) {
                     shift.push(ShiftTerm {
@@ -759,7 +779,7 @@ impl LocalJet {
                 });
             }
         }
-        let (m, nm) = (fit.coils(), fit.exponents.len());
+        let (m, nm) = (padded_coils(fit.coils()), fit.exponents.len());
         let mut fit_by_coil = vec![0.0; 3 * nm * m];
         for (n, c) in fit.coefficients.iter().enumerate() {
             for (k, &v) in c.iter().enumerate().take(3 * nm) {
@@ -777,6 +797,7 @@ impl LocalJet {
             potential,
             mono: vec![0.0; fit.exponents.len()],
             valid: false,
+            arch: pulp::Arch::new(),
         }
     }
 
@@ -801,8 +822,8 @@ impl LocalJet {
         for k in 1..=FIELD_ORDER {
             scale[k] = scale[k - 1] / fit.radius;
         }
-        let m = self.coil_potential.len();
-        pulp::Arch::new().dispatch(ShiftJet {
+        let m = padded_coils(self.coil_potential.len());
+        self.arch.dispatch(ShiftJet {
             shift: &self.shift,
             mono: &self.mono,
             fit_by_coil: &self.fit_by_coil,
@@ -845,18 +866,22 @@ impl LocalJet {
 
     /// The combined potential gathered into the dot-product layout.
     fn combine(&mut self) {
-        pulp::Arch::new().dispatch(CombineJet {
+        self.arch.dispatch(CombineJet {
             coil_potential: &self.coil_potential,
             currents: &self.currents,
             packed: &mut self.packed,
         });
     }
 
-    /// The 20 derivative columns per field component (the layout of
-    /// [`MonomialTable`] rows, physical units) at `p` (m), re-centring the
-    /// jet first when `p` is farther than [`JET_RECENTER`] fit radii from its
-    /// centre (or the jet is stale).
-    pub(crate) fn columns_at(&mut self, fit: &FittedField, p: [f64; 3]) -> [[f64; 20]; 3] {
+    /// The packed jet, the offset `w = p - centre` for an evaluation at `p`
+    /// (m) and the vector instructions to evaluate it with
+    /// ([`potential_blocks`]), re-centring first when `p` is farther than
+    /// [`JET_RECENTER`] fit radii from the centre (or the jet is stale).
+    pub(crate) fn packed_at(
+        &mut self,
+        fit: &FittedField,
+        p: [f64; 3],
+    ) -> (&[f64; JET_PACKED], [f64; 3], pulp::Arch) {
         if self.needs_recenter(fit, p) {
             self.recenter(fit, p);
         }
@@ -865,10 +890,22 @@ impl LocalJet {
             p[1] - self.center[1],
             p[2] - self.center[2],
         ];
-        pulp::Arch::new().dispatch(JetColumns {
-            packed: &self.packed,
-            w,
-        })
+        (&self.packed, w, self.arch)
+    }
+
+    /// The 20 derivative columns per field component (the layout of
+    /// [`MonomialTable`] rows, physical units) at `p` (m).
+    #[cfg(test)]
+    pub(crate) fn columns_at(&mut self, fit: &FittedField, p: [f64; 3]) -> [[f64; 20]; 3] {
+        let (packed, w, _) = self.packed_at(fit, p);
+        let blocks = potential_blocks(packed, w);
+        let mut acc = [[0.0; 20]; 3];
+        for (a, cols) in acc.iter_mut().zip(&FIELD_COLUMN) {
+            for (v, &c) in a.iter_mut().zip(cols) {
+                *v = -block_entry(&blocks, usize::from(c));
+            }
+        }
+        acc
     }
 
     /// [`Self::columns_at`] as an expansion with the third derivatives.
@@ -910,6 +947,15 @@ impl pulp::WithSimd for CombineJet<'_> {
     }
 }
 
+/// Coils per register block of the re-centring shift.
+const COIL_BLOCK: usize = 8;
+
+/// The coil count rounded up to whole [`COIL_BLOCK`]s (the coil-minor
+/// layouts are padded with zero coils).
+fn padded_coils(m: usize) -> usize {
+    m.div_ceil(COIL_BLOCK) * COIL_BLOCK
+}
+
 /// The Taylor shift of [`LocalJet::recenter`] for all coils at once
 /// (coil-minor layouts), with the processor's vector instructions.
 struct ShiftJet<'a> {
@@ -927,62 +973,76 @@ impl pulp::WithSimd for ShiftJet<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) {
         let (m, nm) = (self.coils, self.monomials);
-        self.field.iter_mut().for_each(|v| *v = 0.0);
-        for p in self.shift {
-            let f = p.factor * self.mono[p.gamma];
-            for i in 0..3 {
-                let src = &self.fit_by_coil[(i * nm + p.alpha) * m..][..m];
-                let dst = &mut self.field[(i * JET_TERMS + p.beta) * m..][..m];
-                for (d, &v) in dst.iter_mut().zip(src) {
-                    *d += f * v;
+        let shift = self.shift;
+        let mut start = 0;
+        while start < shift.len() {
+            let beta = shift[start].beta;
+            let end = start + shift[start..].iter().take_while(|t| t.beta == beta).count();
+            for block in 0..m / COIL_BLOCK {
+                let mut acc = [[0.0; COIL_BLOCK]; 3];
+                for t in &shift[start..end] {
+                    let f = t.factor * self.mono[t.gamma];
+                    for (i, a) in acc.iter_mut().enumerate() {
+                        let at = (i * nm + t.alpha) * m + block * COIL_BLOCK;
+                        if let Some(src) = self.fit_by_coil.get(at..at + COIL_BLOCK) {
+                            for (x, &v) in a.iter_mut().zip(src) {
+                                *x += f * v;
+                            }
+                        }
+                    }
+                }
+                for (i, a) in acc.iter().enumerate() {
+                    let at = (i * JET_TERMS + beta) * m + block * COIL_BLOCK;
+                    if let Some(dst) = self.field.get_mut(at..at + COIL_BLOCK) {
+                        dst.copy_from_slice(a);
+                    }
                 }
             }
+            start = end;
         }
     }
 }
 
-/// One evaluation of the jet's derivative columns at `w` (see
-/// [`LocalJet::columns_at`]), run with the processor's vector instructions.
-struct JetColumns<'a> {
-    packed: &'a [f64; JET_PACKED],
+/// The potential jet's derivatives at `w` by order: `d1` the three first
+/// derivatives (padded to 4), `d2` the six second, `d3` the ten third and
+/// `d4` the fifteen fourth (padded to 16), each degree-ordered (see
+/// [`monomial_index`]). Inlined into a vector-dispatched caller.
+#[inline(always)]
+#[allow(clippy::type_complexity, reason = "the four blocks by order")]
+pub(crate) fn potential_blocks(
+    packed: &[f64; JET_PACKED],
     w: [f64; 3],
+) -> ([f64; 4], [f64; 6], [f64; 10], [f64; 16]) {
+    // w^k / k!, so that the jet's entries need no factorials.
+    const INVERSE: [f64; FIELD_ORDER + 1] = [1.0, 1.0, 0.5, 1.0 / 3.0, 0.25];
+    let mut pw = [[1.0; FIELD_ORDER + 1]; 3];
+    for c in 0..3 {
+        for k in 1..=FIELD_ORDER {
+            pw[c][k] = pw[c][k - 1] * w[c] * INVERSE[k];
+        }
+    }
+    let mut mono = [0.0; JET_TERMS];
+    for (m, e) in mono.iter_mut().zip(&JET_EXPS) {
+        *m = pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
+    }
+    (
+        block_update::<35, 4>(packed, BLOCK_START[0], &mono),
+        block_update::<20, 6>(packed, BLOCK_START[1], &mono),
+        block_update::<10, 10>(packed, BLOCK_START[2], &mono),
+        block_update::<4, 16>(packed, BLOCK_START[3], &mono),
+    )
 }
 
-impl pulp::WithSimd for JetColumns<'_> {
-    type Output = [[f64; 20]; 3];
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        let w = self.w;
-        // w^k / k!, so that the jet's entries need no factorials.
-        const INVERSE: [f64; FIELD_ORDER + 1] = [1.0, 1.0, 0.5, 1.0 / 3.0, 0.25];
-        let mut pw = [[1.0; FIELD_ORDER + 1]; 3];
-        for c in 0..3 {
-            for k in 1..=FIELD_ORDER {
-                pw[c][k] = pw[c][k - 1] * w[c] * INVERSE[k];
-            }
-        }
-        let mut mono = [0.0; JET_TERMS];
-        for (m, e) in mono.iter_mut().zip(&JET_EXPS) {
-            *m = pw[0][e[0]] * pw[1][e[1]] * pw[2][e[2]];
-        }
-        let p = self.packed;
-        let b1 = block_update::<35, 4>(p, BLOCK_START[0], &mono);
-        let b2 = block_update::<20, 6>(p, BLOCK_START[1], &mono);
-        let b3 = block_update::<10, 10>(p, BLOCK_START[2], &mono);
-        let b4 = block_update::<4, 16>(p, BLOCK_START[3], &mono);
-        let mut d = [0.0; 64];
-        d[1..4].copy_from_slice(&b1[..3]);
-        d[4..10].copy_from_slice(&b2);
-        d[10..20].copy_from_slice(&b3);
-        d[20..35].copy_from_slice(&b4[..15]);
-        let mut acc = [[0.0; 20]; 3];
-        for (a, cols) in acc.iter_mut().zip(&FIELD_COLUMN) {
-            for (v, &c) in a.iter_mut().zip(cols) {
-                *v = -d[usize::from(c) & 63];
-            }
-        }
-        acc
+/// The derivative of degree-ordered index `k` (1..35) from the blocks of
+/// [`potential_blocks`] (0 otherwise).
+#[cfg(test)]
+fn block_entry(blocks: &([f64; 4], [f64; 6], [f64; 10], [f64; 16]), k: usize) -> f64 {
+    match k {
+        1..=3 => blocks.0[k - 1],
+        4..=9 => blocks.1[k - 4],
+        10..=19 => blocks.2[k - 10],
+        20..=34 => blocks.3[k - 20],
+        _ => 0.0,
     }
 }
 

@@ -45,9 +45,7 @@ use integrator::{
     IntegrationStats, Integrator, OdeSystem, SampledSystem, integrate, integrate_sampled,
 };
 use scenario::Scenario;
-use wrench::{
-    VolumeNodes, exact_expansion, expansion_wrench, expansion_wrench_columns, volume_wrench_with,
-};
+use wrench::{VolumeNodes, exact_expansion, expansion_wrench, jet_wrench, volume_wrench_with};
 
 /// Largest accepted relative fit error of B for [`FieldEvaluation::Fitted`].
 pub const MAX_FIT_ERROR_B: f64 = 1e-3;
@@ -497,6 +495,7 @@ impl Simulator {
             equilibrium: vec![0.0; m],
             torque_z: vec![0.0; m],
             gain: vec![0.0; 12 * m],
+            scheduled_at: None,
             combined: vec![0.0; 3 * nm],
             monomials: MonomialTable::new(nm),
             third: [[[[0.0; 3]; 3]; 3]; 3],
@@ -521,9 +520,7 @@ impl Simulator {
             });
             Ok(())
         };
-        // The integration runs with the widest vector instructions the
-        // processor has (detected at run time; the build stays portable).
-        let stats = pulp::Arch::new().dispatch(|| match self.options.control {
+        let stats = match self.options.control {
             ControlMode::DigitalLqr {
                 sample_time,
                 substeps,
@@ -537,7 +534,7 @@ impl Simulator {
                 self.options.sample_interval,
                 &mut record,
                 &mut |t| progress((t / duration).clamp(0.0, 1.0)),
-            ),
+            )?,
             _ => integrate(
                 &self.options.integrator,
                 &mut model,
@@ -547,8 +544,8 @@ impl Simulator {
                 self.options.sample_interval,
                 &mut record,
                 &mut |t| progress((t / duration).clamp(0.0, 1.0)),
-            ),
-        })?;
+            )?,
+        };
         let metrics = metrics(&samples, &model.limits, &self.options, duration);
         Ok(SimulationResult {
             scenario: scenario.name.clone(),
@@ -586,6 +583,8 @@ struct Model<'a> {
     equilibrium: Vec<f64>,
     torque_z: Vec<f64>,
     gain: Vec<f64>,
+    /// Commanded yaw of the interpolated `equilibrium`, `torque_z`, `gain`.
+    scheduled_at: Option<f64>,
     combined: Vec<f64>,
     monomials: MonomialTable,
     third: wrench::ThirdDerivatives,
@@ -625,7 +624,7 @@ impl Model<'_> {
         if !self.held {
             self.current_law(y, &tm, &tz, &theta, [psi, rate, acc]);
         }
-        self.last_wrench = self.wrench([y[0], y[1], y[2]], &r, &tm, !self.held)?;
+        self.last_wrench = self.wrench([y[0], y[1], y[2]], &r, !self.held)?;
         Ok((r, psi, theta))
     }
 
@@ -644,12 +643,16 @@ impl Model<'_> {
         let [psi, rate, acc] = path;
         match self.table {
             Some(table) => {
-                table.interpolate(
-                    psi,
-                    &mut self.equilibrium,
-                    &mut self.torque_z,
-                    &mut self.gain,
-                );
+                // The scheduled gains change only with the commanded yaw.
+                if self.scheduled_at != Some(psi) {
+                    table.interpolate(
+                        psi,
+                        &mut self.equilibrium,
+                        &mut self.torque_z,
+                        &mut self.gain,
+                    );
+                    self.scheduled_at = Some(psi);
+                }
                 let p = [y[0], y[1], y[2]];
                 let v = [y[3], y[4], y[5]];
                 let pr = crate::linear_model::mat3_vec(tz, p);
@@ -685,15 +688,13 @@ impl Model<'_> {
         }
     }
 
-    /// The wrench at centroid `p` and attitude `r` (`tm = r^T`) for
-    /// `self.currents`; `combine` first combines the fitted coefficients with
-    /// the currents (otherwise the held combination of the last sample is
-    /// used).
+    /// The wrench at centroid `p` and attitude `r` for `self.currents`;
+    /// `combine` first combines the fitted coefficients with the currents
+    /// (otherwise the held combination of the last sample is used).
     fn wrench(
         &mut self,
         p: [f64; 3],
         r: &Rotation,
-        tm: &Rotation,
         combine: bool,
     ) -> Result<Wrench, LevitationError> {
         let sim = self.sim;
@@ -711,10 +712,12 @@ impl Model<'_> {
                         context: "expansion force model".into(),
                         reason: "local field jet missing".into(),
                     })?;
-                let acc = jet.columns_at(f, p);
-                Ok(expansion_wrench_columns(
+                let (packed, w, arch) = jet.packed_at(f, p);
+                Ok(jet_wrench(
+                    arch,
                     core,
-                    &acc,
+                    packed,
+                    w,
                     sim.options.force_second_moment,
                     r,
                 ))
@@ -763,7 +766,7 @@ impl Model<'_> {
             (ForceModel::Volume(q), None) => {
                 let pose = CorePose {
                     position: p,
-                    angles: euler_321_angles(tm),
+                    angles: euler_321_angles(&transpose(r)),
                 };
                 volume_wrench(system.array(), core, &pose, &self.currents, q)
             }
@@ -803,7 +806,7 @@ impl OdeSystem for Model<'_> {
         let r = if self.held {
             // Held currents: only the wrench at the actual pose is needed.
             let r = quaternion_to_rotation([y[6], y[7], y[8], y[9]]);
-            self.last_wrench = self.wrench([y[0], y[1], y[2]], &r, &transpose(&r), false)?;
+            self.last_wrench = self.wrench([y[0], y[1], y[2]], &r, false)?;
             r
         } else {
             self.evaluate(t, y)?.0

@@ -54,6 +54,7 @@ use crate::quadrature::gauss_legendre;
 use crate::volume::VolumeQuadrature;
 
 use super::dynamics::cross;
+use super::field::{JET_PACKED, monomial_index, potential_blocks};
 
 /// Third derivatives `t[i][j][k][l] = d^3 B_i / dx_j dx_k dx_l` (T/m^3).
 pub type ThirdDerivatives = [[[[f64; 3]; 3]; 3]; 3];
@@ -127,8 +128,10 @@ pub fn expansion_wrench(
 
 /// Column index of the symmetric second derivative `(j, k)` in the 20
 /// derivative columns (`4..10`: xx, xy, xz, yy, yz, zz).
+#[cfg(test)]
 const SECOND: [[usize; 3]; 3] = [[4, 5, 6], [5, 7, 8], [6, 8, 9]];
 /// Column index of the sorted third-derivative triple `(j, k, l)` (`10..20`).
+#[cfg(test)]
 const THIRD: [[[usize; 3]; 3]; 3] = {
     let mut t = [[[0usize; 3]; 3]; 3];
     let mut j = 0;
@@ -174,43 +177,208 @@ const THIRD: [[[usize; 3]; 3]; 3] = {
 /// (value, `[dB]`, the six `B_(ij)k`, the ten third derivatives; physical
 /// units), with the symmetric contractions formed once instead of over the
 /// full tensors: the same formulas, about a third of the work. `third`
-/// includes the finite-size force term. Runs with the processor's vector
-/// instructions (see [`ColumnWrench`]).
-#[inline]
+/// includes the finite-size force term. The simulation evaluates the same
+/// formulas from the potential jet instead ([`jet_wrench`]); this form
+/// checks both against the tensor one.
+#[cfg(test)]
 pub(crate) fn expansion_wrench_columns(
     core: &MagnetCore,
     acc: &[[f64; 20]; 3],
     third: bool,
     r: &Rotation,
 ) -> Wrench {
-    pulp::Arch::new().dispatch(ColumnWrench {
+    column_wrench(core, |i, q| acc[i][q], third, r)
+}
+
+/// [`expansion_wrench_columns`] evaluated straight from the packed
+/// potential jet at the offset `w` (see
+/// [`super::field::LocalJet::packed_at`]): the field's columns are read
+/// from the potential's derivatives (`d^q B_i = -d^(q + e_i) Phi`), and the
+/// jet evaluation and the contraction run with the processor's vector
+/// instructions.
+#[inline]
+pub(crate) fn jet_wrench(
+    arch: pulp::Arch,
+    core: &MagnetCore,
+    packed: &[f64; JET_PACKED],
+    w: [f64; 3],
+    third: bool,
+    r: &Rotation,
+) -> Wrench {
+    let d = arch.dispatch(JetPotential { packed, w });
+    arch.dispatch(PotentialWrench {
         core,
-        acc,
+        d: &d,
         third,
         r,
     })
 }
 
-/// The arguments of [`expansion_wrench_columns`], for the dispatch to the
-/// processor's vector instructions.
-struct ColumnWrench<'a> {
+/// The potential's derivatives from the packed jet (`d[k]` for the
+/// degree-ordered multi-index `k`, zero outside 1..35), for the dispatch.
+struct JetPotential<'a> {
+    packed: &'a [f64; JET_PACKED],
+    w: [f64; 3],
+}
+
+impl pulp::WithSimd for JetPotential<'_> {
+    type Output = [f64; 64];
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> [f64; 64] {
+        let blocks = potential_blocks(self.packed, self.w);
+        let mut d = [0.0; 64];
+        d[1..4].copy_from_slice(&blocks.0[..3]);
+        d[4..10].copy_from_slice(&blocks.1);
+        d[10..20].copy_from_slice(&blocks.2);
+        d[20..35].copy_from_slice(&blocks.3[..15]);
+        d
+    }
+}
+
+/// The contraction of [`jet_wrench`] on the potential's derivatives, for
+/// the dispatch.
+struct PotentialWrench<'a> {
     core: &'a MagnetCore,
-    acc: &'a [[f64; 20]; 3],
+    d: &'a [f64; 64],
     third: bool,
     r: &'a Rotation,
 }
 
-impl pulp::WithSimd for ColumnWrench<'_> {
+impl pulp::WithSimd for PotentialWrench<'_> {
     type Output = Wrench;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Wrench {
-        column_wrench(self.core, self.acc, self.third, self.r)
+        potential_wrench(self.core, self.d, self.third, self.r)
     }
 }
 
+/// Degree-ordered index of the derivative `d^(e_i + e_j) Phi`.
+const D2: [[usize; 3]; 3] = {
+    let mut t = [[0; 3]; 3];
+    let mut i = 0;
+    while i < 9 {
+        let mut e = [0; 3];
+        e[i / 3] += 1;
+        e[i % 3] += 1;
+        t[i / 3][i % 3] = monomial_index(e);
+        i += 1;
+    }
+    t
+};
+
+/// Degree-ordered index of `d^(e_i + e_j + e_k) Phi`.
+const D3: [[[usize; 3]; 3]; 3] = {
+    let mut t = [[[0; 3]; 3]; 3];
+    let mut i = 0;
+    while i < 27 {
+        let mut e = [0; 3];
+        e[i / 9] += 1;
+        e[(i / 3) % 3] += 1;
+        e[i % 3] += 1;
+        t[i / 9][(i / 3) % 3][i % 3] = monomial_index(e);
+        i += 1;
+    }
+    t
+};
+
+/// Degree-ordered index of `d^(e_i + e_j + e_k + e_l) Phi`.
+const D4: [[[[usize; 3]; 3]; 3]; 3] = {
+    let mut t = [[[[0; 3]; 3]; 3]; 3];
+    let mut i = 0;
+    while i < 81 {
+        let mut e = [0; 3];
+        e[i / 27] += 1;
+        e[(i / 9) % 3] += 1;
+        e[(i / 3) % 3] += 1;
+        e[i % 3] += 1;
+        t[i / 27][(i / 9) % 3][(i / 3) % 3][i % 3] = monomial_index(e);
+        i += 1;
+    }
+    t
+};
+
+/// The expansion wrench (module docs) from the potential's derivatives `d`
+/// (`B = -grad Phi`, degree-ordered, see [`jet_wrench`]), using the
+/// cylinder's second moments `S = sigma I + kappa u u^T` (`u` the axis,
+/// `sigma = a^2/4`, `kappa = c_z`): every contraction with `S` is a trace
+/// plus contractions with `u`, about half the work of the general form. The
+/// traces are kept, so the result equals [`expansion_wrench_columns`] for
+/// any jet, harmonic or not (unit test).
 #[inline(always)]
-fn column_wrench(core: &MagnetCore, acc: &[[f64; 20]; 3], third: bool, r: &Rotation) -> Wrench {
+fn potential_wrench(core: &MagnetCore, d: &[f64; 64], third: bool, r: &Rotation) -> Wrench {
+    let vm = core.moment();
+    let m = [vm * r[0][2], vm * r[1][2], vm * r[2][2]];
+    let u = [r[0][0], r[1][0], r[2][0]];
+    let sb = core.second_moments();
+    let (sigma, kappa) = (sb[1], sb[0] - sb[1]);
+    let at = |k: usize| d[k & 63];
+    // Third derivatives of the potential: v_ik = sum_l d_ikl u_l,
+    // p_ib = sum_j d_ijb m_j and the traces sum_k d_ikk.
+    let mut v = [[0.0; 3]; 3];
+    let mut p = [[0.0; 3]; 3];
+    let mut trace3 = [0.0; 3];
+    for i in 0..3 {
+        for k in 0..3 {
+            let row = [at(D3[i][k][0]), at(D3[i][k][1]), at(D3[i][k][2])];
+            v[i][k] = row[0] * u[0] + row[1] * u[1] + row[2] * u[2];
+            p[i][k] = row[0] * m[0] + row[1] * m[1] + row[2] * m[2];
+        }
+        trace3[i] = at(D3[i][0][0]) + at(D3[i][1][1]) + at(D3[i][2][2]);
+    }
+    // In field terms (H = -d3): hs_i = sum_kl H_ikl S_kl and
+    // w_ib = sum_jk H_ijk m_j S_bk.
+    let mut hs = [0.0; 3];
+    let mut w = [[0.0; 3]; 3];
+    for i in 0..3 {
+        let vu = v[i][0] * u[0] + v[i][1] * u[1] + v[i][2] * u[2];
+        let vmi = v[i][0] * m[0] + v[i][1] * m[1] + v[i][2] * m[2];
+        hs[i] = -(sigma * trace3[i] + kappa * vu);
+        for b in 0..3 {
+            w[i][b] = -(sigma * p[i][b] + kappa * u[b] * vmi);
+        }
+    }
+    let mut force = [0.0; 3];
+    for i in 0..3 {
+        let g = [at(D2[i][0]), at(D2[i][1]), at(D2[i][2])];
+        force[i] = -(g[0] * m[0] + g[1] * m[1] + g[2] * m[2]);
+    }
+    if third {
+        // (1/2) sum_jkl T_ijkl m_j S_kl with T = -d4.
+        for i in 0..3 {
+            let mut acc = 0.0;
+            for j in 0..3 {
+                let t = &D4[i][j];
+                let trace = at(t[0][0]) + at(t[1][1]) + at(t[2][2]);
+                let mut uu = 0.0;
+                for k in 0..3 {
+                    uu += u[k] * (at(t[k][0]) * u[0] + at(t[k][1]) * u[1] + at(t[k][2]) * u[2]);
+                }
+                acc += m[j] * (sigma * trace + kappa * uu);
+            }
+            force[i] -= 0.5 * acc;
+        }
+    }
+    let b_field = [-at(1), -at(2), -at(3)];
+    let third_term = [w[2][1] - w[1][2], w[0][2] - w[2][0], w[1][0] - w[0][1]];
+    let mxb = cross(m, b_field);
+    let mxhs = cross(m, hs);
+    let torque_at = |a: usize| mxb[a] + 0.5 * mxhs[a] + third_term[a];
+    let torque = [torque_at(0), torque_at(1), torque_at(2)];
+    Wrench {
+        torque: mat3_t_vec(r, torque),
+        force: mat3_t_vec(r, force),
+    }
+}
+
+#[cfg(test)]
+fn column_wrench<C: Fn(usize, usize) -> f64>(
+    core: &MagnetCore,
+    column: C,
+    third: bool,
+    r: &Rotation,
+) -> Wrench {
     let vm = core.moment();
     let m = [vm * r[0][2], vm * r[1][2], vm * r[2][2]];
     let sb = core.second_moments();
@@ -244,23 +412,23 @@ fn column_wrench(core: &MagnetCore, acc: &[[f64; 20]; 3], third: bool, r: &Rotat
     let mut hs = [0.0; 3];
     let mut w = [[0.0; 3]; 3];
     for i in 0..3 {
-        let a = &acc[i];
-        b_field[i] = a[0];
-        let mut f = a[1] * m[0] + a[2] * m[1] + a[3] * m[2];
+        let a = |q: usize| column(i, q);
+        b_field[i] = a(0);
+        let mut f = a(1) * m[0] + a(2) * m[1] + a(3) * m[2];
         if third {
             let mut t = 0.0;
             for q in 10..20 {
-                t += a[q] * v[q];
+                t += a(q) * v[q];
             }
             f += 0.5 * t;
         }
         force[i] = f;
         let (mut h, mut w0, mut w1, mut w2) = (0.0, 0.0, 0.0, 0.0);
         for q in 4..10 {
-            h += a[q] * sv[q];
-            w0 += a[q] * u[0][q];
-            w1 += a[q] * u[1][q];
-            w2 += a[q] * u[2][q];
+            h += a(q) * sv[q];
+            w0 += a(q) * u[0][q];
+            w1 += a(q) * u[1][q];
+            w2 += a(q) * u[2][q];
         }
         hs[i] = h;
         w[i] = [w0, w1, w2];
@@ -366,6 +534,36 @@ pub(crate) fn exact_expansion(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The wrench read from the packed potential jet equals the column form
+    /// on the jet's field columns (to rounding), at a tilted attitude.
+    #[test]
+    fn jet_wrench_equals_column_wrench() {
+        use super::super::field::{FittedField, LocalJet};
+        let core = MagnetCore::lgmss_example();
+        let array = CoilArray::lgmss_eight_coil(0.10).unwrap();
+        let fit = FittedField::new(&array, 6, 0.02).unwrap();
+        let mut jet = LocalJet::new(&fit);
+        let currents: Vec<f64> = (0..8).map(|n| 5.0 * (1.3 * n as f64).cos()).collect();
+        jet.set_currents(&fit, &currents, [0.001, 0.0, -0.0005]);
+        let p = [0.0012, -0.0003, -0.0002];
+        let acc = jet.columns_at(&fit, p);
+        let (packed, w, arch) = jet.packed_at(&fit, p);
+        let packed = *packed;
+        let tm = crate::linear_model::euler_321([0.2, -0.4, 2.1]);
+        let r = super::super::dynamics::transpose(&tm);
+        for third in [false, true] {
+            let want = expansion_wrench_columns(&core, &acc, third, &r).to_array();
+            let got = jet_wrench(arch, &core, &packed, w, third, &r).to_array();
+            let scale = want.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            for k in 0..6 {
+                assert!(
+                    (got[k] - want[k]).abs() <= 1e-14 * scale,
+                    "{k}: {got:?} vs {want:?}"
+                );
+            }
+        }
+    }
 
     /// The column form equals [`expansion_wrench`] on the same (arbitrary)
     /// derivative data at a tilted attitude, to 1e-13 relative.
