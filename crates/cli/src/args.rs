@@ -424,13 +424,14 @@ pub struct LgmssSimulateArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
     /// Force model: expansion (second-order field expansion at the actual pose) or
-    /// volume (volume integration over the core; much slower).
+    /// volume (the exact volume integral over the core, evaluated as the
+    /// magnetization's surface charges; about a hundred times slower).
     #[arg(long, default_value = "expansion")]
     pub model: String,
     /// Controller: digital (default: the LQR sampled every --sample-time with the
     /// discrete gains of the zero-order-hold model, currents held between samples,
-    /// RK4 between samples; how real suspensions are controlled, and several hundred
-    /// times faster than real time) or continuous (the LQR at every integrator
+    /// RK4 between samples; how real suspensions are controlled, and over a
+    /// thousand times faster than real time) or continuous (the LQR at every integrator
     /// evaluation; implied by --integrator).
     #[arg(long)]
     pub controller: Option<String>,

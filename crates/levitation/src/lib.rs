@@ -20,7 +20,8 @@
 //!   K matrices, equilibrium currents `I_o` (generalized inverse, or weighted),
 //!   `A` (eq. 39 with `W2`) and `B` (eq. 48) in the state order of eq. 30, at any
 //!   yaw angle; rank deficiency names the field that cannot be produced,
-//! * [`volume_wrench`]: force and torque by volume integration over the core
+//! * [`volume_wrench`], [`charge_wrench`]: force and torque by volume integration over the core
+//!   (directly, or as the magnetization's surface charges)
 //!   in the exact field (the independent check of eqs. 11-23),
 //! * [`ExactModel`] (issue 6, item 9): equilibrium currents, `A` and `B` from
 //!   the volume-integrated wrench and its exact Jacobians
@@ -84,5 +85,5 @@ pub use simulate::{
     ControlMode, FieldEvaluation, ForceModel, SimulationMetrics, SimulationOptions,
     SimulationResult, SimulationSample, Simulator, simulate,
 };
-pub use volume::{CorePose, VolumeQuadrature, volume_wrench};
+pub use volume::{ChargeQuadrature, CorePose, VolumeQuadrature, charge_wrench, volume_wrench};
 pub use yaw::{YawOptions, YawPoint, YawSweep, eq60_rows, equilibrium_at_yaw, yaw_sweep};

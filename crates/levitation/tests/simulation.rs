@@ -402,15 +402,19 @@ fn fitted_fields_match_the_exact_fields() {
     }
 }
 
-/// The volume force model: the fitted-field quadrature agrees with
-/// `volume_wrench` in the exact field to 1 % of the largest torque and force
-/// component (the torque near equilibrium is a small difference of large
-/// terms), and a short release with it stays
-/// within 5 % of the offset of the expansion model's trajectory.
+/// The exact force models on the fitted field, the default one (the volume
+/// integral as surface charges, 6 x 10 nodes, B only) and the direct volume
+/// quadrature (4 x 3 x 8 nodes, B and `[dB]`), agree with the converged
+/// `volume_wrench` in the exact field to 2e-5 of the largest force
+/// component and 1 % of the largest torque component (measured 4.3e-6 and
+/// 2.2e-3 for both: the fitted field's error; the torque near equilibrium is
+/// a small difference of large terms); a short release with the exact model
+/// stays within 5 % of the offset of the expansion model's trajectory.
 #[test]
 fn volume_model_agrees_with_volume_wrench_and_expansion() {
     let (s, _) = example();
     let mut o = SimulationOptions::volume(LqrWeights::bryson(30.0));
+    assert!(matches!(o.force_model, ForceModel::Charge(_)));
     let sim = Simulator::new(&s, &o).unwrap();
     println!("volume fit {:?}", sim.fitted_field().unwrap().error());
     let sc = Scenario::release([0.002, -0.002, 0.001], 0.01);
@@ -420,22 +424,64 @@ fn volume_model_agrees_with_volume_wrench_and_expansion() {
         position: [smp.state[0], smp.state[1], smp.state[2]],
         angles: smp.angles,
     };
-    let ForceModel::Volume(q) = o.force_model else {
-        unreachable!()
-    };
-    let exact = volume_wrench(s.array(), s.core(), &pose, &smp.currents, &q)
+    let exact = volume_wrench(
+        s.array(),
+        s.core(),
+        &pose,
+        &smp.currents,
+        &VolumeQuadrature::default(),
+    )
+    .unwrap()
+    .to_array();
+    let mut direct = o.clone();
+    direct.force_model = ForceModel::volume();
+    let direct_sim = Simulator::new(&s, &direct).unwrap();
+    let direct_run = direct_sim.run(&sc, &mut |_| {}).unwrap();
+    // The same currents as the charge run: compare the wrench at its pose.
+    let direct_wrench = {
+        let d = &direct_run.samples[5];
+        let p = CorePose {
+            position: [d.state[0], d.state[1], d.state[2]],
+            angles: d.angles,
+        };
+        let e = volume_wrench(
+            s.array(),
+            s.core(),
+            &p,
+            &d.currents,
+            &VolumeQuadrature::default(),
+        )
         .unwrap()
         .to_array();
-    let ours = smp.wrench.to_array();
-    for (range, what) in [(0..3, "torque"), (3..6, "force")] {
-        let scale = exact[range.clone()]
-            .iter()
-            .fold(0.0_f64, |m, x| m.max(x.abs()));
-        let dev = range
-            .map(|i| (ours[i] - exact[i]).abs())
-            .fold(0.0, f64::max);
-        println!("{what}: {dev:e} of {scale:e}");
-        assert!(dev <= 1e-2 * scale, "{what}");
+        (d.wrench.to_array(), e)
+    };
+    for (ours, exact, tol, model) in [
+        (
+            smp.wrench.to_array(),
+            exact,
+            [1e-2, 2e-5],
+            "surface charges",
+        ),
+        (
+            direct_wrench.0,
+            direct_wrench.1,
+            [1e-2, 2e-5],
+            "direct volume quadrature",
+        ),
+    ] {
+        for (range, what) in [(0..3, "torque"), (3..6, "force")] {
+            let scale = exact[range.clone()]
+                .iter()
+                .fold(0.0_f64, |m, x| m.max(x.abs()));
+            let dev = range
+                .map(|i| (ours[i] - exact[i]).abs())
+                .fold(0.0, f64::max);
+            println!("{model} {what}: {:.2e} of the scale", dev / scale);
+            assert!(
+                dev <= tol[usize::from(what == "force")] * scale,
+                "{model} {what}"
+            );
+        }
     }
     o.force_model = ForceModel::Expansion;
     o.field = FieldEvaluation::Fitted { degree: 6 };

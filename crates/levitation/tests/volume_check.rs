@@ -307,3 +307,49 @@ fn real_core_finite_size_difference_shown() {
         assert!(k_vol.is_finite() && (k_vol / k_model) > 0.0);
     }
 }
+
+/// The surface-charge form of the volume integral (`F = sum sigma B dS`,
+/// `T = sum sigma r x B dS`, `sigma = M . n` on the curved face) equals the
+/// direct volume quadrature for the full-size example core at a general
+/// pose and asymmetric currents: 8 x 12 surface nodes against the
+/// converged 16 x 10 x 24 volume rule to 1e-10 of the largest wrench entry
+/// (measured 2.5e-12), the simulation's 6 x 10 to 1e-8 (3.4e-10), with the
+/// error falling geometrically in the azimuthal count.
+#[test]
+fn surface_charges_equal_the_volume_integral() {
+    use ambkit_levitation::{ChargeQuadrature, charge_wrench};
+    let system = Suspension::lgmss_example(0.10).unwrap();
+    let currents = asymmetric_currents(&system);
+    let pose = CorePose {
+        position: [0.002, -0.0015, 0.003],
+        angles: [0.08, -0.05, 0.7],
+    };
+    let fine = VolumeQuadrature {
+        axial: 16,
+        radial: 10,
+        azimuthal: 24,
+    };
+    let want = volume_wrench(system.array(), system.core(), &pose, &currents, &fine)
+        .unwrap()
+        .to_array();
+    let scale = want.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let error = |axial: usize, azimuthal: usize| {
+        let q = ChargeQuadrature { axial, azimuthal };
+        let got = charge_wrench(system.array(), system.core(), &pose, &currents, &q)
+            .unwrap()
+            .to_array();
+        (0..6).map(|k| (got[k] - want[k]).abs()).fold(0.0, f64::max) / scale
+    };
+    let default = error(8, 12);
+    println!("surface charges, default 8 x 12: {default:.2e}");
+    assert!(default < 1e-10, "{default:e}");
+    let simulation = error(6, 10);
+    println!("6 x 10 (the simulation's exact model): {simulation:.2e}");
+    assert!(simulation < 1e-8, "{simulation:e}");
+    let coarse: Vec<f64> = [4, 6, 8].iter().map(|&n| error(8, n)).collect();
+    println!("azimuthal 4, 6, 8: {coarse:?}");
+    assert!(
+        coarse[0] > 10.0 * coarse[1] && coarse[1] > 10.0 * coarse[2],
+        "{coarse:?}"
+    );
+}

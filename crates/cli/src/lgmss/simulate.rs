@@ -9,8 +9,10 @@
 //! zero-order-hold model, currents held between samples): real magnetic
 //! suspensions are controlled by sampled controllers (spec notes, chapter 7),
 //! and with the currents held the plant between samples is not stiff, so the
-//! run is several hundred times faster than real time (over a thousand times
-//! at `--sample-time "2 ms"`). The continuous law
+//! run is over a thousand times faster than real time with the expansion
+//! model (`--model volume`, the exact volume integral as the
+//! magnetization's surface charges, is about a hundred times slower). The
+//! continuous law
 //! (`--controller continuous`, or any `--integrator`) evaluates the LQR at
 //! every integrator evaluation; its fast closed-loop poles make it slow.
 
@@ -134,7 +136,7 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
         other => {
             return Err(CliError::argument(
                 format!("--model {other:?} is not a force model"),
-                "use --model expansion (second-order field expansion) or --model volume (volume integration)",
+                "use --model expansion (second-order field expansion) or --model volume (the exact volume integral, as surface charges)",
             ));
         }
     };
@@ -217,7 +219,7 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
             scenario: result.scenario.clone(),
             force_model: match options.force_model {
                 ForceModel::Expansion => "expansion".into(),
-                ForceModel::Volume(_) => "volume".into(),
+                ForceModel::Volume(_) | ForceModel::Charge(_) => "volume".into(),
             },
             controller: if digital { "digital" } else { "continuous" }.into(),
             sample_time_s: match options.control {

@@ -410,6 +410,70 @@ impl FittedField {
         );
         expansion_from(combined, table, self.radius, order, third)
     }
+
+    /// The total B (T) at many points `points` (m) from combined coefficients,
+    /// into `out`: the monomial values only (no derivatives), eight points at
+    /// a time with the processor's vector instructions.
+    pub(crate) fn fields_at(&self, combined: &[f64], points: &[[f64; 3]], out: &mut [[f64; 3]]) {
+        pulp::Arch::new().dispatch(FittedFields {
+            fit: self,
+            combined,
+            points,
+            out,
+        });
+    }
+}
+
+/// [`FittedField::fields_at`], for the dispatch.
+struct FittedFields<'a> {
+    fit: &'a FittedField,
+    combined: &'a [f64],
+    points: &'a [[f64; 3]],
+    out: &'a mut [[f64; 3]],
+}
+
+impl pulp::WithSimd for FittedFields<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let fit = self.fit;
+        let nm = fit.exponents.len();
+        let (c0, rest) = self.combined.split_at(nm);
+        let (c1, c2) = rest.split_at(nm);
+        let inverse_radius = 1.0 / fit.radius;
+        let degree = fit.degree.min(15);
+        // Eight points at a time, lane by lane, so that the monomials and the
+        // three sums vectorize across the points.
+        const L: usize = 8;
+        for (ps, os) in self.points.chunks(L).zip(self.out.chunks_mut(L)) {
+            let point = |l: usize| ps[l.min(ps.len() - 1)];
+            // 16 powers: a 4-bit exponent needs no bounds check.
+            let mut pw = [[[1.0; L]; 16]; 3];
+            for c in 0..3 {
+                let u: [f64; L] = core::array::from_fn(|l| point(l)[c] * inverse_radius);
+                for k in 1..=degree {
+                    for l in 0..L {
+                        pw[c][k][l] = pw[c][k - 1][l] * u[l];
+                    }
+                }
+            }
+            let mut acc = [[0.0; L]; 3];
+            for (k, e) in fit.exponents.iter().enumerate() {
+                let (x, y, z) = (&pw[0][e[0] & 15], &pw[1][e[1] & 15], &pw[2][e[2] & 15]);
+                let v: [f64; L] = core::array::from_fn(|l| x[l] * y[l] * z[l]);
+                let c = [c0[k], c1[k], c2[k]];
+                for i in 0..3 {
+                    for l in 0..L {
+                        acc[i][l] += c[i] * v[l];
+                    }
+                }
+            }
+            for (l, o) in os.iter_mut().enumerate() {
+                *o = [acc[0][l], acc[1][l], acc[2][l]];
+            }
+        }
+    }
 }
 
 use super::wrench::ThirdDerivatives;

@@ -33,7 +33,10 @@ use crate::control::LqrWeights;
 use crate::error::LevitationError;
 use crate::field::FieldExpansion;
 use crate::linear_model::{CurrentWeighting, Rotation, Suspension, Wrench, euler_321, mat3_mul};
-use crate::volume::{CorePose, VolumeQuadrature, volume_wrench};
+use crate::volume::{
+    ChargeQuadrature, CorePose, VolumeQuadrature, charge_nodes, charge_sum, charge_wrench,
+    volume_wrench,
+};
 
 use controller::GainTable;
 use dynamics::{
@@ -65,6 +68,10 @@ pub enum ForceModel {
     Expansion,
     /// Volume integration of the magnetization with the given quadrature.
     Volume(VolumeQuadrature),
+    /// The same volume integral as the magnetization's surface charges (see
+    /// [`crate::charge_wrench`]): B only, on the curved face; the exact model
+    /// of [`SimulationOptions::volume`].
+    Charge(ChargeQuadrature),
 }
 
 impl ForceModel {
@@ -75,6 +82,16 @@ impl ForceModel {
             axial: 4,
             radial: 3,
             azimuthal: 8,
+        })
+    }
+
+    /// The exact model for simulation: the volume integral as surface
+    /// charges on 6 x 10 nodes (3e-10 of the converged integral for the
+    /// example core, far below the fitted field's own error).
+    pub fn charge() -> Self {
+        Self::Charge(ChargeQuadrature {
+            axial: 6,
+            azimuthal: 10,
         })
     }
 }
@@ -173,12 +190,13 @@ impl SimulationOptions {
         }
     }
 
-    /// As [`Self::new`] with the volume model ([`ForceModel::volume`]) and
-    /// the field fitted with degree 10 over the core's reach plus a 10 mm
-    /// allowed excursion (the fit must cover every point of the core).
+    /// As [`Self::new`] with the exact force model, the volume integral as
+    /// surface charges ([`ForceModel::charge`]), and the field fitted with
+    /// degree 10 over the core's reach plus a 10 mm allowed excursion (the
+    /// fit must cover every point of the core).
     pub fn volume(weights: LqrWeights) -> Self {
         Self {
-            force_model: ForceModel::volume(),
+            force_model: ForceModel::charge(),
             field: FieldEvaluation::Fitted { degree: 10 },
             max_excursion: 0.01,
             ..Self::new(weights)
@@ -374,6 +392,10 @@ impl Simulator {
         let reach = (0.25 * core.length() * core.length() + core.radius() * core.radius()).sqrt();
         let nodes = match &options.force_model {
             ForceModel::Volume(q) => Some(VolumeNodes::new(core, q)?),
+            ForceModel::Charge(q) => {
+                let (points, weights) = charge_nodes(core, q)?;
+                Some(VolumeNodes { points, weights })
+            }
             ForceModel::Expansion => None,
         };
         let fitted = match options.field {
@@ -381,7 +403,7 @@ impl Simulator {
             FieldEvaluation::Fitted { degree } => {
                 let extent = match options.force_model {
                     ForceModel::Expansion => options.max_excursion,
-                    ForceModel::Volume(_) => options.max_excursion + reach,
+                    ForceModel::Volume(_) | ForceModel::Charge(_) => options.max_excursion + reach,
                 };
                 let fit = FittedField::new(system.array(), degree, 1.02 * extent)?;
                 let err = fit.error();
@@ -496,6 +518,8 @@ impl Simulator {
             torque_z: vec![0.0; m],
             gain: vec![0.0; 12 * m],
             scheduled_at: None,
+            node_points: Vec::new(),
+            node_fields: Vec::new(),
             combined: vec![0.0; 3 * nm],
             monomials: MonomialTable::new(nm),
             third: [[[[0.0; 3]; 3]; 3]; 3],
@@ -586,6 +610,10 @@ struct Model<'a> {
     /// Commanded yaw of the interpolated `equilibrium`, `torque_z`, `gain`.
     scheduled_at: Option<f64>,
     combined: Vec<f64>,
+    /// Surface-charge model: the nodes' inertial positions and the fitted
+    /// field there.
+    node_points: Vec<[f64; 3]>,
+    node_fields: Vec<[f64; 3]>,
     monomials: MonomialTable,
     third: wrench::ThirdDerivatives,
     last_wrench: Wrench,
@@ -769,6 +797,34 @@ impl Model<'_> {
                     angles: euler_321_angles(&transpose(r)),
                 };
                 volume_wrench(system.array(), core, &pose, &self.currents, q)
+            }
+            (ForceModel::Charge(_), Some(f)) => {
+                if combine {
+                    f.combine(&self.currents, &mut self.combined);
+                }
+                let nodes = sim
+                    .nodes
+                    .as_ref()
+                    .ok_or_else(|| LevitationError::Numerical {
+                        context: "surface-charge force model".into(),
+                        reason: "quadrature nodes missing".into(),
+                    })?;
+                self.node_points.clear();
+                self.node_points.extend(nodes.points.iter().map(|pb| {
+                    let d = crate::linear_model::mat3_vec(r, *pb);
+                    [p[0] + d[0], p[1] + d[1], p[2] + d[2]]
+                }));
+                self.node_fields.resize(nodes.points.len(), [0.0; 3]);
+                f.fields_at(&self.combined, &self.node_points, &mut self.node_fields);
+                let b = &self.node_fields;
+                Ok(charge_sum(r, &nodes.points, &nodes.weights, |n, _| b[n]))
+            }
+            (ForceModel::Charge(q), None) => {
+                let pose = CorePose {
+                    position: p,
+                    angles: euler_321_angles(&transpose(r)),
+                };
+                charge_wrench(system.array(), core, &pose, &self.currents, q)
             }
         }
     }
