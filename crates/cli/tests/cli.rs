@@ -183,6 +183,19 @@ fn report_writes_the_default_html() {
     );
     let html = std::fs::read_to_string(dir.path().join("ambkit-report/index.html")).unwrap();
     assert!(html.contains("<svg") && html.contains("Eigenvalues"));
+    // The levitation section shows the exact model and the nonlinear
+    // simulation with it, and their verdicts.
+    for needle in [
+        "Exact model vs the paper",
+        "Nonlinear simulation (exact force model)",
+        "Scenario &#39;yaw360&#39;",
+        "settled after",
+    ] {
+        assert!(
+            html.contains(needle) || html.contains(&needle.replace("&#39;", "'")),
+            "{needle}"
+        );
+    }
     let again = ambkit_in(dir.path(), &["report", "--out", "second"]);
     assert!(again.status.success());
     let html2 = std::fs::read_to_string(dir.path().join("second/index.html")).unwrap();

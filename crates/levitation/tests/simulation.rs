@@ -904,3 +904,41 @@ fn repeated_runs_reuse_the_gain_table_with_identical_results() {
         .unwrap();
     assert_eq!(turned.samples, fresh.samples);
 }
+
+/// The acceptance scenarios with the exact force model (item 9: the volume
+/// integral over the core, as surface charges, in the nonlinear
+/// simulation) under the digital controller: released from 5 mm in x, y
+/// and z the loop settles (measured 0.40 s) with every current inside its
+/// limit, and the full yaw360 stays within 2 mm and 2 degrees of the
+/// commanded path with the currents inside their limits (measured 0.11 mm,
+/// 0.032 degrees, 45 % of the limit).
+#[test]
+fn digital_exact_model_release_settles_and_yaw360_tracks() {
+    let s = Suspension::lgmss_example(0.10).unwrap();
+    let mut o = SimulationOptions::volume(LqrWeights::bryson(30.0));
+    assert!(matches!(o.force_model, ForceModel::Charge(_)));
+    o.control = SimulationOptions::digital(LqrWeights::bryson(30.0)).control;
+    o.sample_interval = 0.01;
+    let sim = Simulator::new(&s, &o).unwrap();
+    let release = sim
+        .run(&Scenario::release([0.005; 3], 0.8), &mut |_| {})
+        .unwrap();
+    let m = &release.metrics;
+    println!("release {m:?}");
+    assert!(m.settled, "{m:?}");
+    assert!(m.settling_time.unwrap() < 0.64, "{m:?}");
+    assert!(m.final_position_error < 1.5e-4, "{m:?}");
+    for smp in &release.samples {
+        for (c, l) in smp.currents.iter().zip(&release.current_limits) {
+            assert!(c.abs() <= *l);
+        }
+    }
+    let sc = ScenarioKind::Yaw360.scenario(10.0, s.core().mass(), s.gravity());
+    let yaw = sim.run(&sc, &mut |_| {}).unwrap();
+    let m = &yaw.metrics;
+    println!("yaw360 {m:?}");
+    assert!(m.max_position_error < 2e-3, "{m:?}");
+    assert!(m.max_attitude_error < 2f64.to_radians(), "{m:?}");
+    assert!(m.max_current_ratio < 1.0 && !m.saturated, "{m:?}");
+    assert!(m.settled, "{m:?}");
+}

@@ -125,5 +125,31 @@ pub fn report_section(model: &LgmssModel) -> Result<ambkit_report::Section, CliE
             .figure(svg, "Minimum-norm equilibrium currents from eq. 60 over 0..360 deg; dashed lines are the current limits.")
             .table(render::yaw_table(&sweep, 15)?),
     );
+    let exact = ambkit_levitation::ExactModel::new(
+        &model.suspension,
+        0.0,
+        &ambkit_levitation::CurrentWeighting::MinimumNorm,
+        &ambkit_levitation::VolumeQuadrature::default(),
+    )?;
+    let mut exact_section = ambkit_report::Section::new("Exact model vs the paper's")
+        .paragraph(format!(
+            "Force and torque integrated over the core volume ({} x {} x {} nodes) with exact Jacobians, \
+             against the paper's expansion (eqs. 11-23) at yaw 0: the largest stiffness difference is {} \
+             of a block's scale (`ambkit lgmss model --exact`).",
+            exact.quadrature.axial,
+            exact.quadrature.radial,
+            exact.quadrature.azimuthal,
+            fmt(exact.difference.stiffness_max_relative)
+        ));
+    for table in model::difference_tables(
+        &exact,
+        &eigenvalues(&exact.model)?,
+        &eigenvalues(&exact.paper)?,
+    )? {
+        exact_section = exact_section.table(table);
+    }
+    section = section
+        .subsection(exact_section)
+        .subsection(simulate::report_subsection(model)?);
     Ok(section)
 }

@@ -151,7 +151,7 @@ fn difference_json(x: &ExactModel, paper_values: &[num_complex::Complex64]) -> D
 }
 
 /// The comparison tables of `--exact`: stiffnesses, B columns, eigenvalues.
-fn difference_tables(
+pub(crate) fn difference_tables(
     x: &ExactModel,
     values: &[num_complex::Complex64],
     paper_values: &[num_complex::Complex64],

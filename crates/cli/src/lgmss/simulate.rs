@@ -23,6 +23,7 @@ use ambkit_levitation::simulate::integrator::Integrator;
 use ambkit_levitation::{
     ControlMode, ForceModel, ScenarioKind, SimulationOptions, SimulationResult, Simulator,
 };
+use ambkit_model::LgmssModel;
 use ambkit_model::units::{Dimension, parse_quantity};
 use ambkit_report::simulation as render;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -106,6 +107,53 @@ pub fn verdict(r: &SimulationResult) -> String {
             _ => "NOT settled".to_string(),
         }
     )
+}
+
+/// The report's simulation subsection: release from the 5 mm offset and the
+/// 360-degree yaw turn under the digital LQR (1 ms) with the exact force
+/// model (the volume integral as surface charges), each with its verdict,
+/// summary table and trajectory plot. About half a second for the example.
+pub fn report_subsection(model: &LgmssModel) -> Result<ambkit_report::Section, CliError> {
+    let mut options = SimulationOptions::volume(model.lqr.clone());
+    options.control = ControlMode::DigitalLqr {
+        sample_time: DEFAULT_SAMPLE_TIME,
+        substeps: 1,
+    };
+    let system = &model.suspension;
+    let sim = Simulator::new(system, &options)?;
+    let mut section = ambkit_report::Section::new("Nonlinear simulation (exact force model)")
+        .paragraph(
+            "The 6-DOF rigid body (quaternion attitude) under the digital LQR (1 ms samples, \
+             discrete gains of the zero-order-hold model, currents held between samples and \
+             saturated at their limits), with equilibrium-current feed-forward and gain \
+             scheduling over the commanded yaw. Force and torque are the exact volume \
+             integral over the core, evaluated as the magnetization's surface charges in the \
+             fitted coil fields (`ambkit lgmss simulate --model volume`).",
+        );
+    for kind in [ScenarioKind::Release, ScenarioKind::Yaw360] {
+        let scenario = kind.scenario(
+            kind.default_duration(),
+            system.core().mass(),
+            system.gravity(),
+        );
+        let result = sim.run(&scenario, &mut |_| {})?;
+        let svg = render::trajectory_svg(
+            &format!(
+                "Nonlinear simulation '{}': {}",
+                result.scenario,
+                model.display_name()
+            ),
+            &result,
+        )?;
+        section = section
+            .paragraph(verdict(&result))
+            .figure(
+                svg,
+                "Position and attitude errors and coil currents over time (exact force model).",
+            )
+            .table(render::summary_table(&result)?);
+    }
+    Ok(section)
 }
 
 fn progress_bar(quiet: bool) -> ProgressBar {
