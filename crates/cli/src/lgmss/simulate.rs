@@ -308,7 +308,22 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
     if args.common.quiet {
         return Ok(());
     }
-    let mut text = format!("{}\n{}\n\n", super::summary(&model), verdict(&result));
+    let force_model = match options.force_model {
+        ForceModel::Expansion => "second-order field expansion at the actual pose",
+        ForceModel::Volume(_) => "exact: volume integral over the core",
+        ForceModel::Charge(_) => "exact: volume integral over the core, as surface charges",
+    };
+    let controller = match options.control {
+        ControlMode::DigitalLqr { sample_time, .. } => {
+            format!("digital LQR, {} ms samples", fmt(1e3 * sample_time))
+        }
+        _ => "continuous LQR".to_string(),
+    };
+    let mut text = format!(
+        "{}\nForce model: {force_model}; controller: {controller}.\n{}\n\n",
+        super::summary(&model),
+        verdict(&result)
+    );
     text.push_str(&render::summary_table(&result)?.to_text());
     if let Some(path) = &args.csv {
         text.push_str(&format!("\ntime series written to {}\n", path.display()));
