@@ -419,55 +419,34 @@ fn volume_model_agrees_with_volume_wrench_and_expansion() {
     println!("volume fit {:?}", sim.fitted_field().unwrap().error());
     let sc = Scenario::release([0.002, -0.002, 0.001], 0.01);
     let vol = sim.run(&sc, &mut |_| {}).unwrap();
-    let smp = &vol.samples[5];
-    let pose = CorePose {
-        position: [smp.state[0], smp.state[1], smp.state[2]],
-        angles: smp.angles,
-    };
-    let exact = volume_wrench(
-        s.array(),
-        s.core(),
-        &pose,
-        &smp.currents,
-        &VolumeQuadrature::default(),
-    )
-    .unwrap()
-    .to_array();
-    let mut direct = o.clone();
-    direct.force_model = ForceModel::volume();
-    let direct_sim = Simulator::new(&s, &direct).unwrap();
-    let direct_run = direct_sim.run(&sc, &mut |_| {}).unwrap();
-    // The same currents as the charge run: compare the wrench at its pose.
-    let direct_wrench = {
-        let d = &direct_run.samples[5];
-        let p = CorePose {
-            position: [d.state[0], d.state[1], d.state[2]],
-            angles: d.angles,
+    // The model's wrench at a sample and the converged volume integral in
+    // the exact field at the same pose and currents.
+    let compare = |smp: &ambkit_levitation::SimulationSample| {
+        let pose = CorePose {
+            position: [smp.state[0], smp.state[1], smp.state[2]],
+            angles: smp.angles,
         };
-        let e = volume_wrench(
+        let exact = volume_wrench(
             s.array(),
             s.core(),
-            &p,
-            &d.currents,
+            &pose,
+            &smp.currents,
             &VolumeQuadrature::default(),
         )
-        .unwrap()
-        .to_array();
-        (d.wrench.to_array(), e)
+        .unwrap();
+        (smp.wrench.to_array(), exact.to_array())
     };
-    for (ours, exact, tol, model) in [
-        (
-            smp.wrench.to_array(),
-            exact,
-            [1e-2, 2e-5],
-            "surface charges",
-        ),
-        (
-            direct_wrench.0,
-            direct_wrench.1,
-            [1e-2, 2e-5],
-            "direct volume quadrature",
-        ),
+    let charge = compare(&vol.samples[5]);
+    let mut direct = o.clone();
+    direct.force_model = ForceModel::volume();
+    let direct_run = Simulator::new(&s, &direct)
+        .unwrap()
+        .run(&sc, &mut |_| {})
+        .unwrap();
+    let direct = compare(&direct_run.samples[5]);
+    for ((ours, exact), tol, model) in [
+        (charge, [1e-2, 2e-5], "surface charges"),
+        (direct, [1e-2, 2e-5], "direct volume quadrature"),
     ] {
         for (range, what) in [(0..3, "torque"), (3..6, "force")] {
             let scale = exact[range.clone()]

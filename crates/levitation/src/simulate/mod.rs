@@ -634,7 +634,7 @@ const JACOBIAN_YAW_CHANGE: f64 = 1e-3;
 /// ... or a quaternion component more than this.
 const JACOBIAN_QUATERNION_CHANGE: f64 = 1e-3;
 
-impl Model<'_> {
+impl<'a> Model<'a> {
     /// Currents and wrench at `(t, y)`; returns the attitude `R`, the
     /// commanded yaw and the attitude error angles.
     fn evaluate(
@@ -716,6 +716,26 @@ impl Model<'_> {
         }
     }
 
+    /// The quadrature nodes of the integrating force models (volume or
+    /// surface charges), first combining the fitted coefficients with the
+    /// currents when `combine`.
+    fn integration_nodes(
+        &mut self,
+        fit: &FittedField,
+        combine: bool,
+    ) -> Result<&'a VolumeNodes, LevitationError> {
+        if combine {
+            fit.combine(&self.currents, &mut self.combined);
+        }
+        let sim: &'a Simulator = self.sim;
+        sim.nodes
+            .as_ref()
+            .ok_or_else(|| LevitationError::Numerical {
+                context: format!("{:?} force model", sim.options.force_model),
+                reason: "quadrature nodes missing".into(),
+            })
+    }
+
     /// The wrench at centroid `p` and attitude `r` for `self.currents`;
     /// `combine` first combines the fitted coefficients with the currents
     /// (otherwise the held combination of the last sample is used).
@@ -773,16 +793,7 @@ impl Model<'_> {
                 Ok(expansion_wrench(core, &e, None, r))
             }
             (ForceModel::Volume(_), Some(f)) => {
-                if combine {
-                    f.combine(&self.currents, &mut self.combined);
-                }
-                let nodes = sim
-                    .nodes
-                    .as_ref()
-                    .ok_or_else(|| LevitationError::Numerical {
-                        context: "volume force model".into(),
-                        reason: "quadrature nodes missing".into(),
-                    })?;
+                let nodes = self.integration_nodes(f, combine)?;
                 let combined = &self.combined;
                 let table = &mut self.monomials;
                 volume_wrench_with(core, nodes, p, r, |x| {
@@ -799,16 +810,7 @@ impl Model<'_> {
                 volume_wrench(system.array(), core, &pose, &self.currents, q)
             }
             (ForceModel::Charge(_), Some(f)) => {
-                if combine {
-                    f.combine(&self.currents, &mut self.combined);
-                }
-                let nodes = sim
-                    .nodes
-                    .as_ref()
-                    .ok_or_else(|| LevitationError::Numerical {
-                        context: "surface-charge force model".into(),
-                        reason: "quadrature nodes missing".into(),
-                    })?;
+                let nodes = self.integration_nodes(f, combine)?;
                 self.node_points.clear();
                 self.node_points.extend(nodes.points.iter().map(|pb| {
                     let d = crate::linear_model::mat3_vec(r, *pb);

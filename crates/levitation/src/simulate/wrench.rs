@@ -116,14 +116,7 @@ pub fn expansion_wrench(
             w[i][b] = acc;
         }
     }
-    let third = [w[2][1] - w[1][2], w[0][2] - w[2][0], w[1][0] - w[0][1]];
-    let mxb = cross(m, e.b);
-    let mxhs = cross(m, hs);
-    let torque = [0, 1, 2].map(|a| mxb[a] + 0.5 * mxhs[a] + third[a]);
-    Wrench {
-        torque: mat3_t_vec(r, torque),
-        force: mat3_t_vec(r, force),
-    }
+    body_wrench(r, m, e.b, hs, &w, force)
 }
 
 /// Column index of the symmetric second derivative `(j, k)` in the 20
@@ -361,8 +354,23 @@ fn potential_wrench(core: &MagnetCore, d: &[f64; 64], third: bool, r: &Rotation)
         }
     }
     let b_field = [-at(1), -at(2), -at(3)];
+    body_wrench(r, m, b_field, hs, &w, force)
+}
+
+/// The expansion wrench in body axes from its inertial parts: the moment
+/// `m`, the field `b`, `hs = H : S`, `w_ib = sum_jk H_ijk m_j S_bk` and the
+/// force; `T = m x B + (1/2) m x hs + (w_21 - w_12, w_02 - w_20, w_10 - w_01)`.
+#[inline(always)]
+fn body_wrench(
+    r: &Rotation,
+    m: [f64; 3],
+    b: [f64; 3],
+    hs: [f64; 3],
+    w: &[[f64; 3]; 3],
+    force: [f64; 3],
+) -> Wrench {
     let third_term = [w[2][1] - w[1][2], w[0][2] - w[2][0], w[1][0] - w[0][1]];
-    let mxb = cross(m, b_field);
+    let mxb = cross(m, b);
     let mxhs = cross(m, hs);
     let torque_at = |a: usize| mxb[a] + 0.5 * mxhs[a] + third_term[a];
     let torque = [torque_at(0), torque_at(1), torque_at(2)];
@@ -433,15 +441,7 @@ fn column_wrench<C: Fn(usize, usize) -> f64>(
         hs[i] = h;
         w[i] = [w0, w1, w2];
     }
-    let third_term = [w[2][1] - w[1][2], w[0][2] - w[2][0], w[1][0] - w[0][1]];
-    let mxb = cross(m, b_field);
-    let mxhs = cross(m, hs);
-    let torque_at = |a: usize| mxb[a] + 0.5 * mxhs[a] + third_term[a];
-    let torque = [torque_at(0), torque_at(1), torque_at(2)];
-    Wrench {
-        torque: mat3_t_vec(r, torque),
-        force: mat3_t_vec(r, force),
-    }
+    body_wrench(r, m, b_field, hs, &w, force)
 }
 
 /// Volume quadrature nodes in body coordinates with their weights (m^3).
