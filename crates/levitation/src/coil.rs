@@ -221,15 +221,18 @@ impl Pose {
 
     #[inline(always)]
     fn local_of<T: Real>(&self, p: [T; 3]) -> [T; 3] {
-        let d = [0, 1, 2].map(|i| p[i] + (-self.centre[i]));
+        let c = &self.centre;
+        let d = [p[0] + (-c[0]), p[1] + (-c[1]), p[2] + (-c[2])];
         let r = &self.rotation;
-        [0, 1, 2].map(|j| d[0] * r[0][j] + d[1] * r[1][j] + d[2] * r[2][j])
+        let column = |j: usize| d[0] * r[0][j] + d[1] * r[1][j] + d[2] * r[2][j];
+        [column(0), column(1), column(2)]
     }
 
     #[inline(always)]
     fn global_of<T: Real>(&self, v: [T; 3]) -> [T; 3] {
         let r = &self.rotation;
-        [0, 1, 2].map(|i| v[0] * r[i][0] + v[1] * r[i][1] + v[2] * r[i][2])
+        let row = |i: usize| v[0] * r[i][0] + v[1] * r[i][1] + v[2] * r[i][2];
+        [row(0), row(1), row(2)]
     }
 }
 
@@ -480,15 +483,19 @@ impl Coil {
         if !fast_radius(radius) || !points.iter().flatten().all(|c| c.is_finite()) {
             return None;
         }
-        let local: [[f64; 3]; LANES] = core::array::from_fn(|i| self.pose.local_of(points[i]));
-        let (b, ok) = loop_lanes(&local, radius);
+        let mut local = [[0.0; 3]; LANES];
+        for (l, p) in local.iter_mut().zip(points) {
+            *l = self.pose.local_of(*p);
+        }
+        let (mut b, ok) = loop_lanes(&local, radius);
         if !ok.iter().all(|&k| k) {
             return None;
         }
         let k = 0.5 * MU_0 * radius * f64::from(self.turns);
-        Some(core::array::from_fn(|i| {
-            self.pose.global_of([b[i][0] * k, b[i][1] * k, b[i][2] * k])
-        }))
+        for bi in &mut b {
+            *bi = self.pose.global_of([bi[0] * k, bi[1] * k, bi[2] * k]);
+        }
+        Some(b)
     }
 
     /// B (T) at `point` (m) for `current` (A).

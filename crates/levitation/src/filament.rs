@@ -180,9 +180,12 @@ pub(crate) const LANES: usize = 8;
 pub(crate) fn loop_lanes<const N: usize>(p: &[[f64; 3]; N], a: f64) -> ([[f64; 3]; N], [bool; N]) {
     let lim2 = (WIRE_REL * a) * (WIRE_REL * a);
     let a2 = a * a;
-    let x: [f64; N] = core::array::from_fn(|i| p[i][0]);
-    let y: [f64; N] = core::array::from_fn(|i| p[i][1]);
-    let z: [f64; N] = core::array::from_fn(|i| p[i][2]);
+    // Plain lane loops (array::from_fn and map are not reliably inlined into
+    // the vector-dispatched callers).
+    let (mut x, mut y, mut z) = ([0.0; N], [0.0; N], [0.0; N]);
+    for i in 0..N {
+        [x[i], y[i], z[i]] = p[i];
+    }
     let mut s = [0.0; N];
     let mut z2 = [0.0; N];
     let mut u = [0.0; N];
@@ -274,7 +277,10 @@ pub(crate) fn loop_lanes<const N: usize>(p: &[[f64; 3]; N], a: f64) -> ([[f64; 3
             bz[i] = if series[i] { bz[i] } else { bz_e };
         }
     }
-    let b = core::array::from_fn(|i| [zh[i] * x[i], zh[i] * y[i], bz[i]]);
+    let mut b = [[0.0; 3]; N];
+    for i in 0..N {
+        b[i] = [zh[i] * x[i], zh[i] * y[i], bz[i]];
+    }
     (b, ok)
 }
 
