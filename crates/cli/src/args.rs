@@ -88,7 +88,7 @@ pub enum ActuatorCommand {
 /// `ambkit actuator capacity`.
 #[derive(Debug, Args)]
 pub struct ActuatorCapacityArgs {
-    /// Actuator model file (TOML) with an [actuator] table.
+    /// Actuator model file (TOML) with an `[actuator]` table.
     pub file: PathBuf,
     /// Number of equally spaced load directions.
     #[arg(long, default_value_t = 360)]
@@ -144,7 +144,7 @@ pub struct CapacityTableArgs {
 /// `ambkit actuator analyze`.
 #[derive(Debug, Args)]
 pub struct ActuatorAnalyzeArgs {
-    /// Actuator model file (TOML) with an [actuator] table.
+    /// Actuator model file (TOML) with an `[actuator]` table.
     pub file: PathBuf,
     /// Rotor pose, e.g. "x = 10 um, y = 0" (default: the file's operating point).
     #[arg(long)]
@@ -164,7 +164,7 @@ pub struct ActuatorAnalyzeArgs {
 /// `ambkit actuator force-map`.
 #[derive(Debug, Args)]
 pub struct ForceMapArgs {
-    /// Actuator model file (TOML) with an [actuator] table.
+    /// Actuator model file (TOML) with an `[actuator]` table.
     pub file: PathBuf,
     /// Range of rotor x positions, e.g. "-0.3 mm..0.3 mm".
     #[arg(long, allow_hyphen_values = true)]
@@ -216,7 +216,7 @@ pub struct CommonArgs {
 /// `ambkit lti eig`.
 #[derive(Debug, Args)]
 pub struct EigArgs {
-    /// Model file (TOML) with [state_space] (only `a` is required) or [transfer_function].
+    /// Model file (TOML) with `[state_space]` (only `a` is required) or `[transfer_function]`.
     pub file: PathBuf,
     /// Write a pole map (SVG: eigenvalues in the complex plane) to this file.
     #[arg(long)]
@@ -358,7 +358,7 @@ pub enum LgmssCommand {
 /// `ambkit lgmss model`.
 #[derive(Debug, Args)]
 pub struct LgmssModelArgs {
-    /// LGMSS model file (TOML) with an [lgmss] table.
+    /// LGMSS model file (TOML) with an `[lgmss]` table.
     pub file: PathBuf,
     /// Yaw angle of the linearization: degrees, or with a unit ("0.5 rad").
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
@@ -384,7 +384,7 @@ pub struct LgmssModelArgs {
 /// `ambkit lgmss yaw`.
 #[derive(Debug, Args)]
 pub struct LgmssYawArgs {
-    /// LGMSS model file (TOML) with an [lgmss] table.
+    /// LGMSS model file (TOML) with an `[lgmss]` table.
     pub file: PathBuf,
     /// Write the currents versus yaw angle (SVG) to this file.
     #[arg(long)]
@@ -401,7 +401,7 @@ pub struct LgmssYawArgs {
 /// `ambkit lgmss control`.
 #[derive(Debug, Args)]
 pub struct LgmssControlArgs {
-    /// LGMSS model file (TOML) with an [lgmss] table.
+    /// LGMSS model file (TOML) with an `[lgmss]` table.
     pub file: PathBuf,
     /// Yaw angle of the design: degrees, or with a unit ("0.5 rad").
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
@@ -414,7 +414,7 @@ pub struct LgmssControlArgs {
 /// `ambkit lgmss simulate`.
 #[derive(Debug, Args)]
 pub struct LgmssSimulateArgs {
-    /// LGMSS model file (TOML) with an [lgmss] table.
+    /// LGMSS model file (TOML) with an `[lgmss]` table.
     pub file: PathBuf,
     /// Scenario: release (from 5 mm in x, y, z), step (step disturbance force and
     /// torque) or yaw360 (a smooth 360-degree turn of the commanded yaw).
@@ -477,7 +477,7 @@ pub struct FieldArgs {
     /// currents I_o at yaw 0).
     #[arg(long, allow_hyphen_values = true)]
     pub currents: Option<String>,
-    /// Also compute the gradient [dB] and the second-order gradients B_(ij)k.
+    /// Also compute the gradient `[dB]` and the second-order gradients B_(ij)k.
     #[arg(long)]
     pub gradients: bool,
     /// Shared options.

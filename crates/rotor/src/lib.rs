@@ -15,7 +15,7 @@
 //!   [`damped_modes`] (damped gyroscopic modes at a spin speed: whirl and natural
 //!   frequencies, damping ratios, log decrements, forward/backward whirl, as ROSS),
 //!   [`modal_reduction`] (spec 8.12.2: the [`ReducedRotor`] on the lowest planar modes,
-//!   with the modal interpolation matrix) and [`campbell`] (damped modes versus speed,
+//!   with the modal interpolation matrix) and [`campbell()`] (damped modes versus speed,
 //!   tracked by MAC, whirl labelled);
 //! - closed loops (spec 8.3-8.8, 8.13-8.15): [`components`] (sensors, amplifier/magnetics),
 //!   [`controller`] (PD/PID, lead/lag, notch, interlacing repair, digital with delay),

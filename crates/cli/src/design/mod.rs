@@ -29,7 +29,7 @@ pub enum DesignCommand {
 /// `ambkit design size`.
 #[derive(Debug, Args)]
 pub struct DesignSizeArgs {
-    /// Design spec (TOML) with [requirements] and optional [choices], [catalog].
+    /// Design spec (TOML) with `[requirements]` and optional `[choices]`, `[catalog]`.
     pub file: PathBuf,
     /// Shared options.
     #[command(flatten)]
@@ -39,7 +39,7 @@ pub struct DesignSizeArgs {
 /// `ambkit design search`.
 #[derive(Debug, Args)]
 pub struct DesignSearchArgs {
-    /// Design spec (TOML) with [requirements], [choices] and a [search] table.
+    /// Design spec (TOML) with `[requirements]`, `[choices]` and a `[search]` table.
     pub file: PathBuf,
     /// Objective to minimize (weight, outer-diameter, axial-length, kva, cost,
     /// copper-loss); default: the spec's `search.objective`, else weight.

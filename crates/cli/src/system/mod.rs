@@ -82,7 +82,7 @@ pub struct BandwidthSweepArgs {
 pub struct StabilityArgs {
     /// Rotor model file (TOML) with sensors, actuators and controllers.
     pub file: PathBuf,
-    /// Spin speed: rpm, or with a unit ("1000 rad/s"). Default: the file's [system] speed.
+    /// Spin speed: rpm, or with a unit ("1000 rad/s"). Default: the file's `[system]` speed.
     #[arg(long)]
     pub speed: Option<String>,
     /// Shared options.
@@ -104,7 +104,7 @@ pub struct SystemBodeArgs {
     /// `<controller>.out`, e.g. S.x.w.
     #[arg(long)]
     pub output: String,
-    /// Spin speed: rpm, or with a unit. Default: the file's [system] speed.
+    /// Spin speed: rpm, or with a unit. Default: the file's `[system]` speed.
     #[arg(long)]
     pub speed: Option<String>,
     /// Lowest frequency (Hz, or with a unit). Default: from the poles and zeros.
@@ -145,7 +145,7 @@ pub struct PolesZerosArgs {
 pub struct SensitivityArgs {
     /// Rotor model file (TOML) with sensors, actuators and controllers.
     pub file: PathBuf,
-    /// Spin speed: rpm, or with a unit. Default: the file's [system] speed.
+    /// Spin speed: rpm, or with a unit. Default: the file's `[system]` speed.
     #[arg(long)]
     pub speed: Option<String>,
     /// Write the sensitivity magnitudes (SVG) to this file.

@@ -2,7 +2,7 @@
 //! the classical fixed-step fourth-order Runge-Kutta method, a fixed-step
 //! linearly implicit Rosenbrock-W method for stiff closed loops, and RK4
 //! between the instants of a sampled (digital) controller whose inputs are
-//! held constant in between ([`integrate_sampled`]).
+//! held constant in between (`integrate_sampled`).
 //!
 //! Output is produced at a fixed sample interval. The fixed-step methods land
 //! on every sample time; the adaptive method keeps its own steps and fills the

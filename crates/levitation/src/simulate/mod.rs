@@ -206,7 +206,8 @@ impl SimulationOptions {
     /// As [`Self::new`] with a digital controller
     /// ([`ControlMode::DigitalLqr`]): sample time [`DEFAULT_SAMPLE_TIME`]
     /// (1 ms), one RK4 step per sample. With the expansion model the held
-    /// field is evaluated from a local Taylor jet ([`field::LocalJet`]).
+    /// field is evaluated from a local Taylor jet of the coils' scalar
+    /// potential (see [`field::JET_ORDER`]).
     pub fn digital(weights: LqrWeights) -> Self {
         Self {
             control: ControlMode::DigitalLqr {
