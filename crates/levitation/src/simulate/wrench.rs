@@ -40,6 +40,21 @@
 //! quadrature error. With the exact field this calls
 //! [`crate::volume_wrench`] itself; with a fitted field the nodes are
 //! precomputed once and every node costs one polynomial evaluation.
+//!
+//! # Surface charges
+//!
+//! The exact model of the simulation ([`super::ForceModel::Charge`]) turns
+//! the volume integral into the magnetization's surface charges
+//! (`F = sum sigma B dS`, `T = sum sigma r x B dS`, `sigma = M . n` on the
+//! curved face; see [`crate::charge_wrench`]): B only, at 60 points.
+//!
+//! # The held field of the digital mode
+//!
+//! With the currents held over a sample, the expansion model reads the
+//! field from a Taylor jet of the coils' scalar potential about the core
+//! (`jet_wrench`); the contraction uses the cylinder's second moments
+//! `S = sigma I + kappa u u^T` (`u` the axis), keeping the traces so that
+//! it equals the general form for any jet.
 #![allow(
     clippy::needless_range_loop,
     reason = "index loops mirror the tensor and Runge-Kutta notation"
