@@ -41,8 +41,8 @@
 //! (`loop_lanes`): the elliptic pair comes from the arithmetic-geometric mean
 //! of `beta` and `alpha` (two to four steps of one square root each in the
 //! bulk), and a single division serves `H`, `J1` and `J0 - J1`; no `1/rho`,
-//! no data-dependent branch per point. Batches go through it eight points at
-//! a time, all lanes taking the same number of AGM steps, so the compiler
+//! no data-dependent branch per point. Batches go through it sixteen points
+//! at a time, all lanes taking the same number of AGM steps, so the compiler
 //! vectorizes it. It agrees with the generic kernel to a few units of
 //! rounding (tests/fast_kernel.rs: 1e-13 relative to |B|, observed below
 //! 5e-15), and is about 2.5 times faster per point on one thread.
@@ -148,9 +148,10 @@ const AGM_MAX_STEPS: usize = 40;
 const FAST_RADIUS_MIN: f64 = 1e-25;
 /// See [`FAST_RADIUS_MIN`].
 const FAST_RADIUS_MAX: f64 = 1e25;
-/// Points per block of the batch kernel (independent dependency chains for
-/// the pipelined square roots; the compiler packs pairs of lanes).
-pub(crate) const LANES: usize = 8;
+/// Points per block of the batch kernel: four AVX2 vectors of independent
+/// dependency chains for the pipelined square roots (measured fastest of 4,
+/// 8, 16 and 32; the lanes of a block take the same number of AGM steps).
+pub(crate) const LANES: usize = 16;
 
 /// The f64 loop kernel for `N` points at once, written lane by lane so that
 /// it vectorizes: `[B_x, B_y, B_z] / (mu0 I a / 2)` in the local frame and,
@@ -449,7 +450,7 @@ impl CircularLoop {
     /// O(points); fails if any point is on the wire. Above
     /// [`crate::PARALLEL_MIN_POINTS`] points the work is split over the rayon
     /// thread pool (chunks of 1024 points). The points are evaluated in
-    /// blocks of eight by the vectorized f64 kernel.
+    /// blocks of sixteen by the vectorized f64 kernel.
     pub fn field_at_points(
         &self,
         points: &[[f64; 3]],

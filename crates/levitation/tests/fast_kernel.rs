@@ -170,7 +170,7 @@ fn mixed_point(a: f64, kind: u8, q: [f64; 3]) -> [f64; 3] {
 proptest! {
     #![proptest_config(Config { cases: 500, ..cfg() })]
 
-    /// The batch path (blocks of eight lanes that mix the series and the
+    /// The batch path (blocks of sixteen lanes that mix the series and the
     /// elliptic branch and need different numbers of AGM steps, plus a
     /// remainder) against the generic kernel point by point, 1e-13 relative
     /// to |B|.
@@ -197,13 +197,13 @@ proptest! {
 }
 
 /// The batch path returns the single-point values (serial and parallel
-/// sizes; to 1e-15 relative, as the eight lanes of a block share the number
+/// sizes; to 1e-15 relative, as the sixteen lanes of a block share the number
 /// of AGM steps and a lane may take one more than it needs alone) and
 /// reports the first point on the wire.
 #[test]
 fn batch_equals_single_points_and_reports_first_wire_point() {
     let l = CircularLoop::new(0.05).unwrap();
-    for n in [7, 4096 + 13] {
+    for n in [7, 21, 4096 + 13] {
         let pts: Vec<[f64; 3]> = (0..n)
             .map(|k| {
                 let t = k as f64 * 0.618_033_988_749_895;
@@ -251,7 +251,7 @@ fn extreme_radii_use_the_generic_kernel() {
     }
 }
 
-/// [`CoilArray::field_at_points`] evaluates blocks of eight points per coil
+/// [`CoilArray::field_at_points`] evaluates blocks of sixteen points per coil
 /// with the vectorized kernel for filaments and point by point for thick
 /// windings: it equals the sum of the coils' single-point fields (1e-15
 /// relative to the largest coil contribution at the point, the rounding of
@@ -283,7 +283,7 @@ fn array_batch_equals_single_points_and_reports_first_wire_point() {
     ])
     .unwrap();
     let currents = [2.0, -1.5, 0.7];
-    for n in [7, 4096 + 13] {
+    for n in [7, 21, 4096 + 13] {
         let pts: Vec<[f64; 3]> = (0..n)
             .map(|k| {
                 let t = k as f64 * 0.618_033_988_749_895;
