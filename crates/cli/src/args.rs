@@ -439,6 +439,11 @@ pub struct LgmssSimulateArgs {
     /// "500 us"); default 1 ms.
     #[arg(long, allow_hyphen_values = true)]
     pub sample_time: Option<String>,
+    /// One-sample computation delay of the digital controller: the currents
+    /// computed at a sample are applied from the next one, and the discrete LQR
+    /// is designed for the delayed plant.
+    #[arg(long)]
+    pub delay: bool,
     /// Integrator of the continuous controller: dopri (adaptive Dormand-Prince 5(4),
     /// rtol 1e-6; the default), rk4 (fixed step) or rosenbrock (fixed-step linearly
     /// implicit ROS2; not limited by fast closed-loop poles, much faster for stiff

@@ -296,6 +296,7 @@ fn bad_controller_arguments_are_input_errors() {
             &["--controller", "digital", "--integrator", "rk4"][..],
             "continuous",
         ),
+        (&["--controller", "continuous", "--delay"][..], "--delay"),
     ] {
         let mut all = vec!["lgmss", "simulate", EXAMPLE, "--scenario", "release"];
         all.extend_from_slice(args);
@@ -304,4 +305,37 @@ fn bad_controller_arguments_are_input_errors() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+/// `--delay`: the digital loop with a one-sample computation delay settles
+/// the release and says so in the JSON and the text.
+#[test]
+fn computation_delay_is_reported_and_settles() {
+    let out = ambkit(&[
+        "lgmss",
+        "simulate",
+        EXAMPLE,
+        "--scenario",
+        "release",
+        "--delay",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["computation_delay"], Value::Bool(true));
+    assert_eq!(v["controller"], "digital");
+    assert_eq!(v["settled"], Value::Bool(true));
+    let text = ambkit(&[
+        "lgmss",
+        "simulate",
+        EXAMPLE,
+        "--scenario",
+        "release",
+        "--delay",
+    ]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("one-sample computation delay"));
 }

@@ -921,3 +921,52 @@ fn digital_exact_model_release_settles_and_yaw360_tracks() {
     assert!(m.max_current_ratio < 1.0 && !m.saturated, "{m:?}");
     assert!(m.settled, "{m:?}");
 }
+
+/// A one-sample computation delay under the digital controller: the first
+/// interval holds the feed-forward currents `I_o` (nothing has been computed
+/// yet), the LQR designed for the delayed plant still settles the release
+/// from 5 mm (measured 0.40 s) and keeps yaw360 within 2 mm and 2 degrees
+/// inside the limits, and the option is refused for the continuous
+/// controller.
+#[test]
+fn digital_computation_delay_settles_and_tracks() {
+    let (s, mut o) = digital();
+    o.computation_delay = true;
+    o.sample_interval = 1e-3;
+    let sim = Simulator::new(&s, &o).unwrap();
+    let release = sim
+        .run(&Scenario::release([0.005; 3], 0.8), &mut |_| {})
+        .unwrap();
+    let lin = LinearModel::new(&s, 0.0, &CurrentWeighting::MinimumNorm).unwrap();
+    for (c, i0) in release.samples[0]
+        .currents
+        .iter()
+        .zip(&lin.equilibrium_currents)
+    {
+        assert!((c - i0).abs() <= 1e-12 * i0.abs().max(1.0), "{c} vs {i0}");
+    }
+    // The second interval applies the currents computed at t = 0: feedback.
+    let moved = release.samples[1]
+        .currents
+        .iter()
+        .zip(&lin.equilibrium_currents)
+        .any(|(c, i0)| (c - i0).abs() > 1e-3);
+    assert!(moved);
+    let m = &release.metrics;
+    println!("release with delay {m:?}");
+    assert!(m.settled, "{m:?}");
+    assert!(m.settling_time.unwrap() < 0.64, "{m:?}");
+    let sc = ScenarioKind::Yaw360.scenario(10.0, s.core().mass(), s.gravity());
+    let mut o10 = o.clone();
+    o10.sample_interval = 0.01;
+    let yaw = run(&s, &o10, &sc);
+    let m = &yaw.metrics;
+    println!("yaw360 with delay {m:?}");
+    assert!(m.max_position_error < 2e-3, "{m:?}");
+    assert!(m.max_attitude_error < 2f64.to_radians(), "{m:?}");
+    assert!(m.max_current_ratio < 1.0 && !m.saturated, "{m:?}");
+    let mut continuous = SimulationOptions::new(LqrWeights::bryson(30.0));
+    continuous.computation_delay = true;
+    let e = Simulator::new(&s, &continuous).unwrap_err().to_string();
+    assert!(e.contains("computation_delay"), "{e}");
+}

@@ -1,6 +1,6 @@
 //! `ambkit lgmss simulate FILE --scenario release|step|yaw360 [--duration S]
 //! [--model expansion|volume] [--controller digital|continuous]
-//! [--sample-time "1 ms"] [--integrator dopri|rk4|rosenbrock] [--csv out.csv]
+//! [--sample-time "1 ms"] [--delay] [--integrator dopri|rk4|rosenbrock] [--csv out.csv]
 //! [--plot out.svg]`: the nonlinear
 //! 6-DOF simulation of the core under the LQR loop of the file's weights, with
 //! equilibrium-current feed-forward and gain scheduling over yaw.
@@ -48,6 +48,8 @@ struct SimulateOutput {
     force_model: String,
     controller: String,
     sample_time_s: Option<f64>,
+    /// One-sample computation delay of the digital controller (`--delay`).
+    computation_delay: bool,
     duration_s: f64,
     coil_names: Vec<String>,
     current_limits_A: Vec<f64>,
@@ -210,6 +212,13 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
             "drop --sample-time or use --controller digital",
         ));
     }
+    if args.delay && !digital {
+        return Err(CliError::argument(
+            "--delay applies to the digital controller",
+            "drop --delay or use --controller digital",
+        ));
+    }
+    options.computation_delay = args.delay;
     if digital {
         let sample_time = match &args.sample_time {
             Some(text) => sample_time_arg(text)?,
@@ -270,6 +279,7 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
                 ForceModel::Volume(_) | ForceModel::Charge(_) => "volume".into(),
             },
             controller: if digital { "digital" } else { "continuous" }.into(),
+            computation_delay: options.computation_delay,
             sample_time_s: match options.control {
                 ControlMode::DigitalLqr { sample_time, .. } => Some(sample_time),
                 _ => None,
@@ -314,9 +324,15 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
         ForceModel::Charge(_) => "exact: volume integral over the core, as surface charges",
     };
     let controller = match options.control {
-        ControlMode::DigitalLqr { sample_time, .. } => {
-            format!("digital LQR, {} ms samples", fmt(1e3 * sample_time))
-        }
+        ControlMode::DigitalLqr { sample_time, .. } => format!(
+            "digital LQR, {} ms samples{}",
+            fmt(1e3 * sample_time),
+            if options.computation_delay {
+                ", one-sample computation delay"
+            } else {
+                ""
+            }
+        ),
         _ => "continuous LQR".to_string(),
     };
     let mut text = format!(

@@ -21,7 +21,13 @@
 //! Digital mode ([`super::ControlMode::DigitalLqr`]): the same law evaluated
 //! only at the sampling instants `k T_s`, with the gains of the discrete LQR
 //! of the zero-order-hold model (spec notes chapter 7: sampled controllers),
-//! the currents held between instants.
+//! the currents held between instants. With a one-sample computation delay
+//! ([`super::SimulationOptions::computation_delay`]) the currents computed
+//! at `k T_s` are applied from `(k + 1) T_s`, and the discrete LQR is that of
+//! the delayed plant: the state augmented with the current deviations being
+//! applied, `z_k = [x_k; u_(k-1)]`, `z_(k+1) = [[Phi, Gamma], [0, 0]] z_k +
+//! [0; I] u_k`, with `Q` on `x` only; the law is
+//! `u_k = -K_x x_k - K_u u_(k-1)`.
 #![allow(
     clippy::needless_range_loop,
     reason = "index loops mirror the tensor and Runge-Kutta notation"
@@ -40,7 +46,9 @@ use faer::Mat;
 pub(crate) struct GainEntry {
     pub equilibrium: Vec<f64>,
     pub torque_z: Vec<f64>,
-    /// Row-major `m x 12`.
+    /// Row-major `m x width` ([`GainTable::width`]: 12, or `12 + m` with
+    /// the computation delay, the last `m` columns acting on the deviations
+    /// of the currents being applied).
     pub gain: Vec<f64>,
     /// The linear closed loop `A - B K` (row-major 12 x 12), the Jacobian
     /// approximation of the Rosenbrock integrator.
@@ -55,6 +63,8 @@ pub(crate) struct GainTable {
     pub first: i64,
     pub entries: Vec<GainEntry>,
     pub unstable_at: Option<f64>,
+    /// Columns of a gain row: 12, or `12 + m` with the computation delay.
+    pub width: usize,
 }
 
 /// The discrete LQR of the linear model at one yaw: `A`, `B` discretized by
@@ -66,6 +76,7 @@ fn discrete_gain(
     lin: &LinearModel,
     weights: &LqrWeights,
     ts: f64,
+    delay: bool,
 ) -> Result<Vec<Vec<f64>>, LevitationError> {
     let m = lin.inputs();
     let context = |what: &str| format!("digital LQR design ({what}) at sample time {ts} s");
@@ -98,10 +109,25 @@ fn discrete_gain(
             weights.r[i]
         }
     });
+    let (phi, gamma, q) = if delay {
+        // z = [x; u_prev]: the currents computed now act one sample later.
+        let n = 12 + m;
+        let phi = Mat::from_fn(n, n, |i, j| match (i < 12, j < 12) {
+            (true, true) => d.phi[(i, j)],
+            (true, false) => d.gamma[(i, j - 12)],
+            _ => 0.0,
+        });
+        let gamma = Mat::from_fn(n, m, |i, j| if i == 12 + j { 1.0 } else { 0.0 });
+        let qa = Mat::from_fn(n, n, |i, j| if i < 12 && j < 12 { q[(i, j)] } else { 0.0 });
+        (phi, gamma, qa)
+    } else {
+        (d.phi.clone(), d.gamma.clone(), q)
+    };
+    let width = phi.nrows();
     let design =
-        ambkit_lti::lqr::dlqr(&d.phi, &d.gamma, &q, &r, None).map_err(lti("Riccati equation"))?;
+        ambkit_lti::lqr::dlqr(&phi, &gamma, &q, &r, None).map_err(lti("Riccati equation"))?;
     Ok((0..m)
-        .map(|n| (0..12).map(|j| design.gain[(n, j)]).collect())
+        .map(|n| (0..width).map(|j| design.gain[(n, j)]).collect())
         .collect())
 }
 
@@ -111,6 +137,7 @@ fn entry(
     weights: &LqrWeights,
     weighting: &CurrentWeighting,
     sample_time: Option<f64>,
+    delay: bool,
 ) -> Result<(GainEntry, bool), LevitationError> {
     let lin = LinearModel::new(system, yaw, weighting)?;
     let mut design = design_lqr(&lin, weights)?;
@@ -118,7 +145,7 @@ fn entry(
         // The continuous design above validated the weights; the discrete
         // gain replaces its gain (the discrete closed loop is stable, or
         // `dlqr` fails).
-        design.gain = discrete_gain(&lin, weights, ts)?;
+        design.gain = discrete_gain(&lin, weights, ts, delay)?;
         design.stable = true;
     }
     let core = system.core();
@@ -163,7 +190,9 @@ impl GainTable {
     /// with `sample_time` the gains are the discrete LQR gains of the
     /// zero-order-hold model at that sample time (s), and the closed-loop
     /// matrices are the continuous ones with the discrete gain (unused: the
-    /// sampled loop is integrated explicitly).
+    /// sampled loop is integrated explicitly); `delay` designs for the
+    /// one-sample computation delay (module docs; digital only).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         system: &Suspension,
         weights: &LqrWeights,
@@ -172,24 +201,28 @@ impl GainTable {
         yaw_min: f64,
         yaw_max: f64,
         sample_time: Option<f64>,
+        delay: bool,
     ) -> Result<Self, LevitationError> {
+        let delay = delay && sample_time.is_some();
         let first = (yaw_min / step).floor() as i64;
         let last = ((yaw_max / step).ceil() as i64).max(first + 1);
         let mut entries = Vec::with_capacity((last - first + 1) as usize);
         let mut unstable_at = None;
         for k in first..=last {
             let yaw = k as f64 * step;
-            let (e, stable) = entry(system, yaw, weights, weighting, sample_time)?;
+            let (e, stable) = entry(system, yaw, weights, weighting, sample_time, delay)?;
             if !stable && unstable_at.is_none() {
                 unstable_at = Some(yaw);
             }
             entries.push(e);
         }
+        let m = system.array().len();
         Ok(Self {
             step,
             first,
             entries,
             unstable_at,
+            width: if delay { 12 + m } else { 12 },
         })
     }
 

@@ -157,6 +157,13 @@ pub struct SimulationOptions {
     /// Include the finite-size (third-derivative) term of the force in the
     /// expansion model (see [`wrench`]); only the fitted fields provide it.
     pub force_second_moment: bool,
+    /// Digital mode: a one-sample computation delay. The currents computed
+    /// at a sampling instant are applied from the next one (until then the
+    /// previous ones are held; at the start, the feed-forward currents), and
+    /// the discrete LQR is designed for the delayed plant (see
+    /// [`controller`]). Default off.
+    #[serde(default)]
+    pub computation_delay: bool,
     /// Largest allowed distance of the centroid from the origin (m); the run
     /// stops with an error beyond it.
     pub max_excursion: f64,
@@ -184,6 +191,7 @@ impl SimulationOptions {
             gain_step: 2f64.to_radians(),
             yaw_feedforward: true,
             force_second_moment: true,
+            computation_delay: false,
             max_excursion: 0.02,
             settle_position: 1e-4,
             settle_angle: 0.1f64.to_radians(),
@@ -256,6 +264,14 @@ impl SimulationOptions {
             self.settle_angle,
             "the settling band must be finite and > 0 rad",
         )?;
+        if self.computation_delay && !matches!(self.control, ControlMode::DigitalLqr { .. }) {
+            return Err(LevitationError::InvalidParameter {
+                owner: "simulation options".into(),
+                parameter: "computation_delay",
+                value: 1.0,
+                valid: "the computation delay applies to the digital controller only",
+            });
+        }
         if let ControlMode::DigitalLqr {
             sample_time,
             substeps,
@@ -480,6 +496,7 @@ impl Simulator {
                             lo,
                             hi,
                             sample_time,
+                            self.options.computation_delay,
                         )?);
                         self.tables.insert(t.clone());
                         t
@@ -517,7 +534,8 @@ impl Simulator {
             limits: system.array().current_limits(),
             equilibrium: vec![0.0; m],
             torque_z: vec![0.0; m],
-            gain: vec![0.0; 12 * m],
+            gain: vec![0.0; table.as_ref().map_or(12, |t| t.width) * m],
+            delayed: Delayed::new(m),
             scheduled_at: None,
             node_points: Vec::new(),
             node_fields: Vec::new(),
@@ -608,6 +626,9 @@ struct Model<'a> {
     equilibrium: Vec<f64>,
     torque_z: Vec<f64>,
     gain: Vec<f64>,
+    /// The computation delay's state (digital mode with
+    /// [`SimulationOptions::computation_delay`]).
+    delayed: Delayed,
     /// Commanded yaw of the interpolated `equilibrium`, `torque_z`, `gain`.
     scheduled_at: Option<f64>,
     combined: Vec<f64>,
@@ -627,6 +648,30 @@ struct Model<'a> {
     /// Digital mode with the expansion model: the held field about the
     /// sample's centroid (see [`field::LocalJet`]).
     jet: Option<LocalJet>,
+}
+
+/// The digital controller's one-sample computation delay: the currents
+/// computed at the last sampling instant (applied from the next) and their
+/// deviations from the feed-forward, which the delayed design feeds back.
+#[derive(Debug, Clone)]
+struct Delayed {
+    started: bool,
+    pending: Vec<f64>,
+    pending_delta: Vec<f64>,
+    applied_delta: Vec<f64>,
+    nominal: Vec<f64>,
+}
+
+impl Delayed {
+    fn new(m: usize) -> Self {
+        Self {
+            started: false,
+            pending: vec![0.0; m],
+            pending_delta: vec![0.0; m],
+            applied_delta: vec![0.0; m],
+            nominal: vec![0.0; m],
+        }
+    }
 }
 
 /// The Rosenbrock Jacobian is rebuilt when the commanded yaw has moved more
@@ -705,12 +750,44 @@ impl<'a> Model<'a> {
                 } else {
                     0.0
                 };
-                for n in 0..self.currents.len() {
-                    let k = &self.gain[12 * n..12 * n + 12];
-                    let fb: f64 = k.iter().zip(&x).map(|(a, b)| a * b).sum();
-                    let i = self.equilibrium[n] + self.torque_z[n] * tz_ff - fb;
+                let width = table.width;
+                let m = self.currents.len();
+                let d = &mut self.delayed;
+                for n in 0..m {
+                    d.nominal[n] = self.equilibrium[n] + self.torque_z[n] * tz_ff;
+                }
+                if width > 12 {
+                    if !d.started {
+                        // Nothing computed yet: the feed-forward is applied first.
+                        for n in 0..m {
+                            let l = self.limits[n];
+                            d.pending[n] = d.nominal[n].clamp(-l, l);
+                            d.pending_delta[n] = d.pending[n] - d.nominal[n];
+                        }
+                        d.started = true;
+                    }
+                    // The currents computed at the last instant are applied now.
+                    self.currents.copy_from_slice(&d.pending);
+                    d.applied_delta.copy_from_slice(&d.pending_delta);
+                }
+                for n in 0..m {
+                    let k = &self.gain[width * n..width * (n + 1)];
+                    let mut fb: f64 = k.iter().zip(&x).map(|(a, b)| a * b).sum();
+                    if width > 12 {
+                        fb += k[12..]
+                            .iter()
+                            .zip(&d.applied_delta)
+                            .map(|(a, b)| a * b)
+                            .sum::<f64>();
+                    }
                     let l = self.limits[n];
-                    self.currents[n] = i.clamp(-l, l);
+                    let i = (d.nominal[n] - fb).clamp(-l, l);
+                    if width > 12 {
+                        d.pending[n] = i;
+                        d.pending_delta[n] = i - d.nominal[n];
+                    } else {
+                        self.currents[n] = i;
+                    }
                 }
             }
             None => self.currents.iter_mut().for_each(|c| *c = 0.0),
