@@ -659,7 +659,6 @@ struct Delayed {
     pending: Vec<f64>,
     pending_delta: Vec<f64>,
     applied_delta: Vec<f64>,
-    nominal: Vec<f64>,
 }
 
 impl Delayed {
@@ -669,7 +668,6 @@ impl Delayed {
             pending: vec![0.0; m],
             pending_delta: vec![0.0; m],
             applied_delta: vec![0.0; m],
-            nominal: vec![0.0; m],
         }
     }
 }
@@ -753,16 +751,15 @@ impl<'a> Model<'a> {
                 let width = table.width;
                 let m = self.currents.len();
                 let d = &mut self.delayed;
-                for n in 0..m {
-                    d.nominal[n] = self.equilibrium[n] + self.torque_z[n] * tz_ff;
-                }
-                if width > 12 {
+                let delayed = width > 12;
+                if delayed {
                     if !d.started {
                         // Nothing computed yet: the feed-forward is applied first.
                         for n in 0..m {
                             let l = self.limits[n];
-                            d.pending[n] = d.nominal[n].clamp(-l, l);
-                            d.pending_delta[n] = d.pending[n] - d.nominal[n];
+                            let nominal = self.equilibrium[n] + self.torque_z[n] * tz_ff;
+                            d.pending[n] = nominal.clamp(-l, l);
+                            d.pending_delta[n] = d.pending[n] - nominal;
                         }
                         d.started = true;
                     }
@@ -771,20 +768,25 @@ impl<'a> Model<'a> {
                     d.applied_delta.copy_from_slice(&d.pending_delta);
                 }
                 for n in 0..m {
-                    let k = &self.gain[width * n..width * (n + 1)];
-                    let mut fb: f64 = k.iter().zip(&x).map(|(a, b)| a * b).sum();
-                    if width > 12 {
-                        fb += k[12..]
+                    let row = &self.gain[width * n..width * (n + 1)];
+                    let (kx, ku) = row.split_at(12);
+                    let Ok(kx) = <&[f64; 12]>::try_from(kx) else {
+                        continue;
+                    };
+                    let mut fb: f64 = kx.iter().zip(&x).map(|(a, b)| a * b).sum();
+                    if delayed {
+                        fb += ku
                             .iter()
                             .zip(&d.applied_delta)
                             .map(|(a, b)| a * b)
                             .sum::<f64>();
                     }
+                    let nominal = self.equilibrium[n] + self.torque_z[n] * tz_ff;
                     let l = self.limits[n];
-                    let i = (d.nominal[n] - fb).clamp(-l, l);
-                    if width > 12 {
+                    let i = (nominal - fb).clamp(-l, l);
+                    if delayed {
                         d.pending[n] = i;
-                        d.pending_delta[n] = i - d.nominal[n];
+                        d.pending_delta[n] = i - nominal;
                     } else {
                         self.currents[n] = i;
                     }
