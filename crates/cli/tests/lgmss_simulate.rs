@@ -311,31 +311,20 @@ fn bad_controller_arguments_are_input_errors() {
 /// the release and says so in the JSON and the text.
 #[test]
 fn computation_delay_is_reported_and_settles() {
-    let out = ambkit(&[
+    let args = [
         "lgmss",
         "simulate",
         EXAMPLE,
         "--scenario",
         "release",
         "--delay",
-        "--json",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = json(&with_json);
     assert_eq!(v["computation_delay"], Value::Bool(true));
     assert_eq!(v["controller"], "digital");
     assert_eq!(v["settled"], Value::Bool(true));
-    let text = ambkit(&[
-        "lgmss",
-        "simulate",
-        EXAMPLE,
-        "--scenario",
-        "release",
-        "--delay",
-    ]);
+    let text = ambkit(&args);
     assert!(String::from_utf8_lossy(&text.stdout).contains("one-sample computation delay"));
 }
