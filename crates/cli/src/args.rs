@@ -49,7 +49,7 @@ pub enum Command {
     },
     /// Write an HTML report (of the bundled default system when no FILE is given).
     Report(ReportArgs),
-    /// Large-gap magnetic suspension (LGMSS): linear model, yaw sweep, control.
+    /// Large-gap magnetic suspension (LGMSS): linear model (the paper's and the exact one), yaw sweep, control, nonlinear simulation.
     Lgmss {
         /// The analysis.
         #[command(subcommand)]
@@ -425,7 +425,7 @@ pub struct LgmssSimulateArgs {
     pub duration: Option<f64>,
     /// Force model: expansion (second-order field expansion at the actual pose) or
     /// volume (the exact volume integral over the core, evaluated as the
-    /// magnetization's surface charges; about a hundred times slower).
+    /// magnetization's surface charges; about fifty times slower).
     #[arg(long, default_value = "expansion")]
     pub model: String,
     /// Controller: digital (default: the LQR sampled every --sample-time with the

@@ -166,43 +166,28 @@ fn csv_header_and_plot_are_written() {
 
 #[test]
 fn bad_scenario_and_model_are_input_errors() {
-    let out = ambkit(&["lgmss", "simulate", EXAMPLE, "--scenario", "sideways"]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("sideways") && err.contains("yaw360"), "{err}");
-    let out = ambkit(&[
-        "lgmss",
-        "simulate",
-        EXAMPLE,
-        "--scenario",
-        "release",
-        "--model",
-        "magic",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("expansion"));
-    let out = ambkit(&[
-        "lgmss",
-        "simulate",
-        EXAMPLE,
-        "--scenario",
-        "release",
-        "--integrator",
-        "euler",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("rosenbrock"));
-    let out = ambkit(&[
-        "lgmss",
-        "simulate",
-        EXAMPLE,
-        "--scenario",
-        "release",
-        "--duration",
-        "-1",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("duration"));
+    for (args, needles) in [
+        (&["--scenario", "sideways"][..], &["sideways", "yaw360"][..]),
+        (
+            &["--scenario", "release", "--model", "magic"][..],
+            &["expansion"][..],
+        ),
+        (
+            &["--scenario", "release", "--integrator", "euler"][..],
+            &["rosenbrock"][..],
+        ),
+        (
+            &["--scenario", "release", "--duration", "-1"][..],
+            &["duration"][..],
+        ),
+    ] {
+        let mut all = vec!["lgmss", "simulate", EXAMPLE];
+        all.extend_from_slice(args);
+        let out = ambkit(&all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(needles.iter().all(|n| err.contains(n)), "{args:?}: {err}");
+    }
 }
 
 /// The default controller is digital (1 ms); `--controller digital

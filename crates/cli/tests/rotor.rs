@@ -46,17 +46,9 @@ fn rotor_modes_json_has_the_contract_keys() {
 
 #[test]
 fn rotor_modes_table_and_plot() {
-    let dir = tempfile::tempdir().unwrap();
-    let svg = dir.path().join("shapes.svg");
-    let out = ambkit(&["rotor", "modes", BEAM, "--plot", svg.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+    let (text, svg) = with_plot(&["rotor", "modes", BEAM], "shapes.svg");
     assert!(text.contains("Undamped planar modes"), "{text}");
-    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    assert!(svg.contains("<svg"));
     let quiet = ambkit(&["rotor", "modes", BEAM, "--quiet"]);
     assert!(quiet.status.success() && quiet.stdout.is_empty());
 }
@@ -90,25 +82,19 @@ fn rotor_campbell_labels_forward_and_backward_whirl() {
         assert_eq!(m["hz"].as_array().unwrap().len(), 7);
         assert_eq!(m["mac"].as_array().unwrap().len(), 7);
     }
-    let dir = tempfile::tempdir().unwrap();
-    let svg = dir.path().join("campbell.svg");
-    let out = ambkit(&[
-        "rotor",
-        "campbell",
-        COMPRESSOR,
-        "--speeds",
-        "0..15000:4",
-        "--count",
-        "2",
-        "--plot",
-        svg.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let (_, svg) = with_plot(
+        &[
+            "rotor",
+            "campbell",
+            COMPRESSOR,
+            "--speeds",
+            "0..15000:4",
+            "--count",
+            "2",
+        ],
+        "campbell.svg",
     );
-    assert!(std::fs::read_to_string(&svg).unwrap().contains("forward"));
+    assert!(svg.contains("forward"));
 }
 
 #[test]
@@ -379,16 +365,9 @@ fn sec_8_15_1_critical_speed_map_at_the_actuator() {
         let hz: Vec<f64> = m["hz"].as_array().unwrap().iter().map(f).collect();
         assert!(hz.windows(2).all(|w| w[1] >= w[0]), "{hz:?}");
     }
-    let dir = tempfile::tempdir().unwrap();
-    let svg = dir.path().join("csmap.svg");
-    let out = ambkit(&["rotor", "csmap", BEAM, "--plot", svg.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(String::from_utf8_lossy(&out.stdout).contains("Critical speed map"));
-    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let (text, svg) = with_plot(&["rotor", "csmap", BEAM], "csmap.svg");
+    assert!(text.contains("Critical speed map"));
+    assert!(svg.contains("<svg"));
 }
 
 #[test]
@@ -419,23 +398,17 @@ fn system_unbalance_of_the_compressor_closed_loop() {
             (f(&o["peak"]) - m.iter().copied().fold(0.0, f64::max)).abs() <= 1e-15 * f(&o["peak"])
         );
     }
-    let dir = tempfile::tempdir().unwrap();
-    let svg = dir.path().join("unbalance.svg");
-    let out = ambkit(&[
-        "system",
-        "unbalance",
-        COMPRESSOR,
-        "--speeds",
-        "1000..15000:4",
-        "--plot",
-        svg.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let (text, _) = with_plot(
+        &[
+            "system",
+            "unbalance",
+            COMPRESSOR,
+            "--speeds",
+            "1000..15000:4",
+        ],
+        "unbalance.svg",
     );
-    assert!(String::from_utf8_lossy(&out.stdout).contains("peak SA.x.w"));
+    assert!(text.contains("peak SA.x.w"));
     // the pinned beam defines no unbalance: bad input
     let none = ambkit(&["system", "unbalance", BEAM, "--speeds", "0..1000"]);
     assert_eq!(none.status.code(), Some(2));
@@ -466,21 +439,15 @@ fn sec_8_15_1_bandwidth_sweep_finds_the_stability_boundary() {
     assert_eq!(last["stable_above"], Value::Bool(true));
     let hz = f(&last["pole_hz"]);
     assert!(hz > 1e3 && hz < 1e5, "{hz}");
-    let dir = tempfile::tempdir().unwrap();
-    let svg = dir.path().join("sweep.svg");
-    let out = ambkit(&[
-        "system",
-        "bandwidth-sweep",
-        BEAM,
-        "--pole",
-        "2 kHz..50 kHz:5",
-        "--plot",
-        svg.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let (text, _) = with_plot(
+        &[
+            "system",
+            "bandwidth-sweep",
+            BEAM,
+            "--pole",
+            "2 kHz..50 kHz:5",
+        ],
+        "sweep.svg",
     );
-    assert!(String::from_utf8_lossy(&out.stdout).contains("stability boundary"));
+    assert!(text.contains("stability boundary"));
 }

@@ -22,6 +22,15 @@ use ambkit_levitation::{
 };
 use faer::prelude::Solve;
 
+/// Every output sample of `a` within `tol` (m) of `b`'s position, per axis.
+fn assert_positions_agree(a: &SimulationResult, b: &SimulationResult, tol: f64) {
+    for (a, b) in a.samples.iter().zip(&b.samples) {
+        for i in 0..3 {
+            assert!((a.state[i] - b.state[i]).abs() < tol, "t {}", a.time);
+        }
+    }
+}
+
 fn example() -> (Suspension, SimulationOptions) {
     let s = Suspension::lgmss_example(0.10).unwrap();
     (s, SimulationOptions::new(LqrWeights::bryson(30.0)))
@@ -395,11 +404,7 @@ fn fitted_fields_match_the_exact_fields() {
     let fitted = run(&s, &o, &sc);
     o.field = FieldEvaluation::Exact;
     let exact = run(&s, &o, &sc);
-    for (a, b) in fitted.samples.iter().zip(&exact.samples) {
-        for i in 0..3 {
-            assert!((a.state[i] - b.state[i]).abs() < 3e-6, "t {}", a.time);
-        }
-    }
+    assert_positions_agree(&fitted, &exact, 3e-6);
 }
 
 /// The exact force models on the fitted field, the default one (the volume
@@ -465,15 +470,7 @@ fn volume_model_agrees_with_volume_wrench_and_expansion() {
     o.force_model = ForceModel::Expansion;
     o.field = FieldEvaluation::Fitted { degree: 6 };
     let exp = run(&s, &o, &sc);
-    for (a, b) in vol.samples.iter().zip(&exp.samples) {
-        for i in 0..3 {
-            assert!(
-                (a.state[i] - b.state[i]).abs() < 0.05 * 0.002,
-                "t {}",
-                a.time
-            );
-        }
-    }
+    assert_positions_agree(&vol, &exp, 0.05 * 0.002);
 }
 
 /// A step force of 1 % of the weight along x and y: the loop settles to the
@@ -818,11 +815,7 @@ fn digital_jet_field_matches_the_exact_field() {
     o.field = FieldEvaluation::Exact;
     let exact = run(&s, &o, &sc);
     assert_eq!(jet.samples.len(), exact.samples.len());
-    for (a, b) in jet.samples.iter().zip(&exact.samples) {
-        for i in 0..3 {
-            assert!((a.state[i] - b.state[i]).abs() < 3e-6, "t {}", a.time);
-        }
-    }
+    assert_positions_agree(&jet, &exact, 3e-6);
 }
 
 /// The digital mode with the volume force model: a short release stays
@@ -835,15 +828,7 @@ fn digital_volume_model_agrees_with_expansion() {
     let sc = Scenario::release([0.002, -0.002, 0.001], 0.01);
     let vol = run(&s, &v, &sc);
     let exp = run(&s, &o, &sc);
-    for (a, b) in vol.samples.iter().zip(&exp.samples) {
-        for i in 0..3 {
-            assert!(
-                (a.state[i] - b.state[i]).abs() < 0.05 * 0.002,
-                "t {}",
-                a.time
-            );
-        }
-    }
+    assert_positions_agree(&vol, &exp, 0.05 * 0.002);
 }
 
 /// Bad digital-controller options name the parameter.

@@ -11,7 +11,7 @@
 //! and with the currents held the plant between samples is not stiff, so the
 //! run is over a thousand times faster than real time with the expansion
 //! model (`--model volume`, the exact volume integral as the
-//! magnetization's surface charges, is about a hundred times slower). The
+//! magnetization's surface charges, is about fifty times slower). The
 //! continuous law
 //! (`--controller continuous`, or any `--integrator`) evaluates the LQR at
 //! every integrator evaluation; its fast closed-loop poles make it slow.

@@ -43,6 +43,27 @@ pub fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("stdout is JSON and nothing else")
 }
 
+/// Runs `ambkit args --plot <tmp>/<file>`, requires success and returns its
+/// stdout and the plot file's text (empty if it was not written).
+#[allow(dead_code, reason = "not every test file plots")]
+pub fn with_plot(args: &[&str], file: &str) -> (String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(file);
+    let mut all = args.to_vec();
+    let p = path.to_str().unwrap().to_string();
+    all.extend_from_slice(&["--plot", &p]);
+    let out = ambkit(&all);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        std::fs::read_to_string(&path).unwrap_or_default(),
+    )
+}
+
 /// `|a - b| <= rel |b|` (with a floor so that b = 0 means a = 0).
 pub fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs().max(1e-300)

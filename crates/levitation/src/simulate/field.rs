@@ -532,54 +532,24 @@ fn expansion_from(
     table: &MonomialTable,
     radius: f64,
     order: usize,
-    mut third: Option<&mut ThirdDerivatives>,
+    third: Option<&mut ThirdDerivatives>,
 ) -> FieldExpansion {
     let nm = table.rows.len();
-    let mut e = FieldExpansion::zero();
     let width = match order {
         1 => 4,
         2 => 10,
         _ => 20,
     };
-    for i in 0..3 {
+    let mut acc = [[0.0; 20]; 3];
+    for (i, a) in acc.iter_mut().enumerate() {
         let c = &coef[i * nm..(i + 1) * nm];
-        let mut acc = [0.0; 20];
         for (&ck, row) in c.iter().zip(&table.rows) {
             for q in 0..width {
-                acc[q] += ck * row[q];
-            }
-        }
-        e.b[i] = acc[0];
-        for j in 0..3 {
-            e.gradient[i][j] = acc[1 + j] / radius;
-        }
-        if order >= 2 {
-            let r2 = radius * radius;
-            let h = [
-                [acc[4], acc[5], acc[6]],
-                [acc[5], acc[7], acc[8]],
-                [acc[6], acc[8], acc[9]],
-            ];
-            for j in 0..3 {
-                for k in 0..3 {
-                    e.second_gradient[i][j][k] = h[j][k] / r2;
-                }
-            }
-        }
-        if order >= 3 {
-            if let Some(t) = third.as_deref_mut() {
-                let r3 = radius * radius * radius;
-                for j in 0..3 {
-                    for k in 0..3 {
-                        for l in 0..3 {
-                            t[i][j][k][l] = acc[TRIPLE[j][k][l]] / r3;
-                        }
-                    }
-                }
+                a[q] += ck * row[q];
             }
         }
     }
-    e
+    expansion_from_columns(&acc, radius, order, third)
 }
 
 /// Order of the local Taylor jet of the scalar potential (`LocalJet`):
@@ -1112,7 +1082,6 @@ fn block_entry(blocks: &([f64; 4], [f64; 6], [f64; 10], [f64; 16]), k: usize) ->
 
 /// Assembles the expansion from the 20 derivative columns per component
 /// (in units of `1/radius^order`).
-#[cfg(test)]
 #[inline]
 fn expansion_from_columns(
     acc: &[[f64; 20]; 3],

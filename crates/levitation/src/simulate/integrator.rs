@@ -80,6 +80,41 @@ pub struct IntegrationStats {
     pub max_step: f64,
 }
 
+impl IntegrationStats {
+    /// Counts an accepted step of size `h` that took `evaluations`
+    /// right-hand sides.
+    fn accept(&mut self, h: f64, evaluations: usize) {
+        self.evaluations += evaluations;
+        self.steps += 1;
+        self.min_step = self.min_step.min(h);
+        self.max_step = self.max_step.max(h);
+    }
+}
+
+/// The stage buffers of [`rk4_step`].
+#[derive(Default)]
+struct Rk4Work {
+    k: [State; 4],
+    tmp: State,
+}
+
+impl Rk4Work {
+    /// One RK4 step of `sys` from `(t, y)` over `h`, counted in `stats`.
+    fn step<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &mut State,
+        h: f64,
+        stats: &mut IntegrationStats,
+    ) -> Result<(), LevitationError> {
+        let [k1, k2, k3, k4] = &mut self.k;
+        rk4_step(sys, t, y, h, [k1, k2, k3, k4], &mut self.tmp)?;
+        stats.accept(h, 4);
+        Ok(())
+    }
+}
+
 /// What the integrator needs from the model.
 pub(crate) trait OdeSystem {
     /// `dy = f(t, y)`.
@@ -265,28 +300,13 @@ pub(crate) fn integrate_sampled<S: SampledSystem>(
     sample(t0, &y0, sys)?;
     let (mut next_out, mut next_ctrl) = (1usize, 1usize);
     let (mut t, mut y) = (t0, y0);
-    let mut k1 = [0.0; STATE_LEN];
-    let mut k2 = [0.0; STATE_LEN];
-    let mut k3 = [0.0; STATE_LEN];
-    let mut k4 = [0.0; STATE_LEN];
-    let mut tmp = [0.0; STATE_LEN];
+    let mut rk4 = Rk4Work::default();
     while next_out <= n_out {
         let (tc, to) = (t_ctrl(next_ctrl), t_out(next_out));
         let target = tc.min(to);
         let h = h_max.min(target - t);
         let land = h >= target - t - eps;
-        rk4_step(
-            sys,
-            t,
-            &mut y,
-            h,
-            [&mut k1, &mut k2, &mut k3, &mut k4],
-            &mut tmp,
-        )?;
-        stats.evaluations += 4;
-        stats.steps += 1;
-        stats.min_step = stats.min_step.min(h);
-        stats.max_step = stats.max_step.max(h);
+        rk4.step(sys, t, &mut y, h, &mut stats)?;
         t = if land { target } else { t + h };
         sys.project(&mut y);
         sys.check(t, &y)?;
@@ -335,27 +355,12 @@ pub(crate) fn integrate<S: OdeSystem>(
     let mut y = y0;
     match *method {
         Integrator::Rk4 { step } => {
-            let mut k1 = [0.0; STATE_LEN];
-            let mut k2 = [0.0; STATE_LEN];
-            let mut k3 = [0.0; STATE_LEN];
-            let mut k4 = [0.0; STATE_LEN];
-            let mut tmp = [0.0; STATE_LEN];
+            let mut rk4 = Rk4Work::default();
             while next <= n_out {
                 let target = t_out(next);
                 let h = step.min(target - t);
                 let land = h >= target - t - 1e-12 * step;
-                rk4_step(
-                    sys,
-                    t,
-                    &mut y,
-                    h,
-                    [&mut k1, &mut k2, &mut k3, &mut k4],
-                    &mut tmp,
-                )?;
-                stats.evaluations += 4;
-                stats.steps += 1;
-                stats.min_step = stats.min_step.min(h);
-                stats.max_step = stats.max_step.max(h);
+                rk4.step(sys, t, &mut y, h, &mut stats)?;
                 t = if land { target } else { t + h };
                 sys.project(&mut y);
                 sys.check(t, &y)?;
@@ -409,10 +414,7 @@ pub(crate) fn integrate<S: OdeSystem>(
                 for i in 0..STATE_LEN {
                     y[i] += h * (1.5 * k1[i] + 0.5 * k2[i]);
                 }
-                stats.evaluations += 2;
-                stats.steps += 1;
-                stats.min_step = stats.min_step.min(h);
-                stats.max_step = stats.max_step.max(h);
+                stats.accept(h, 2);
                 t = if land { target } else { t + h };
                 sys.project(&mut y);
                 sys.check(t, &y)?;
@@ -550,9 +552,7 @@ pub(crate) fn integrate<S: OdeSystem>(
                             next += 1;
                         }
                     }
-                    stats.steps += 1;
-                    stats.min_step = stats.min_step.min(h);
-                    stats.max_step = stats.max_step.max(h);
+                    stats.accept(h, 0);
                     t = t_new;
                     y = y_new;
                     k[0] = k[6];
