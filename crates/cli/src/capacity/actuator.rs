@@ -50,13 +50,20 @@ fn method_summary(polar: &ambkit_magnetics::capacity::PolarCapacity) -> String {
             .count()
     };
     let total = polar.directions.len();
-    let (tight, enumerated) = (
+    let (tight, branched, enumerated) = (
         count(Certificate::DualTight),
+        count(Certificate::BranchAndBound),
         count(Certificate::Enumeration),
     );
     let mut parts = vec![format!(
         "Lagrangian dual bound tight (optimal by duality) in {tight} of {total} directions"
     )];
+    if branched > 0 {
+        parts.push(format!(
+            "global optimum by branch and bound (dual bounds of every open box closed, at most {} boxes) in {branched}",
+            polar.max_nodes
+        ));
+    }
     if enumerated > 0 {
         parts.push(format!(
             "global optimum by exhaustive KKT enumeration ({} box faces) in {enumerated}",
@@ -212,6 +219,7 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
                     gap_N: d.gap,
                     certificate: match d.certificate {
                         Certificate::DualTight => "dual-tight",
+                        Certificate::BranchAndBound => "branch-and-bound",
                         Certificate::Enumeration => "enumeration",
                         Certificate::Unproven => "unproven",
                     },

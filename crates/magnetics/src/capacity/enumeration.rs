@@ -59,17 +59,6 @@ impl CapacityProblem {
         faces
     }
 
-    /// The faces that touch the feasible set: a vertex inside the box, an edge whose
-    /// line crosses the box, and every face of dimension two or more. Every candidate
-    /// of a pruned face is infeasible, so enumerating this list gives exactly the result
-    /// of the full enumeration; for `r <= 2` it has `O(n)` faces instead of `O(n²)`.
-    pub(super) fn build_pruned_faces(&self) -> Vec<Face> {
-        self.build_faces()
-            .into_iter()
-            .filter(|face| face.span.0 <= face.span.1)
-            .collect()
-    }
-
     fn visit(
         &self,
         start: usize,
@@ -677,6 +666,7 @@ impl CapacityProblem {
             gap,
             multiplier: lambda,
             certificate,
+            nodes: 0,
             flux_density: b.iter().map(|v| v * self.saturation).collect(),
             force: [f[0] + self.external[0], f[1] + self.external[1]],
         })

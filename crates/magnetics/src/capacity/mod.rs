@@ -23,66 +23,59 @@
 //! densities, `r` columns, `n` flux-carrying branches). The Maxwell-stress force is
 //! diagonal in the branch densities, `f_c = Σ_i w_{i,c} b_i²`.
 //!
-//! # Methods ([`CapacityMethod`])
+//! # Method ([`CapacityMethod`])
 //!
-//! - **Exhaustive enumeration** ([`CapacityMethod::Enumeration`], the reference). Under a
-//!   constraint qualification the optimum is a KKT point: on some face of the box (a set
-//!   `S` of rows at `±1`), `z` is stationary for `f_u − λ f_⊥` on the face and
-//!   `f_⊥ + w_⊥ = 0`. On each face the stationary point is a rational function of the
-//!   scalar `λ`; the roots of `f_⊥` along it are found by a scan of 73 samples in
-//!   `atan λ` (plus samples just either side of every singular `λ`, the poles of the
-//!   curve), false position on every sign change, and a golden-section search of every
-//!   dip of `|f_⊥|` between samples (two close roots); singular pencils are searched along
-//!   their null directions, edges are solved in closed form. The best feasible candidate
-//!   is the capacity. All `Σ_{k<=r} C(n,k) 2^k` faces are visited (`3^n − 2^n` for
-//!   `r = n − 1`), `O(S r³)` each; [`CapacityOptions::max_faces`] bounds it.
-//! - **Pruned enumeration** (`r <= 2`, the fast method for current laws with one or two
-//!   free flux directions). The same enumeration over only the faces that hold a feasible
-//!   point: the vertices of the feasible polygon, the box lines that cross it, and the
-//!   interior. Every candidate on a dropped face is infeasible, so the result is that of
-//!   the exhaustive enumeration, at `O(n)` faces per direction instead of `O(n²)`.
-//! - **Separable dual** (`r > 2`, the fast method for limiting capacity). Branches whose
-//!   rows of `U` are parallel form one block with a scalar coordinate; the reachable block
-//!   values satisfy `k` linear equalities (one for free coils on one stator node, none for
-//!   horseshoe pairs). Relaxing the perpendicular force (`λ`) and the equalities (`μ`)
-//!   separates the Lagrangian per block, each term a closed-form maximum of a 1-D quadratic
-//!   over an interval, so the dual `D(λ, μ)` costs `O(n)`. It is convex and is minimized
-//!   by nested golden sections (`k <= 2`; about `60^{k+1}` evaluations, `O(60^{k+1} n)`
-//!   per direction). The primal is recovered from the maximizers at the minimum (tied
-//!   convex blocks enumerated, up to `2^14` patterns; flat blocks solved from the
-//!   constraints) and polished by a Newton solve of the KKT system on its face, which
-//!   also sharpens the multipliers and so the bound.
+//! The default ([`CapacityMethod::Auto`]) is a best-first **branch and bound** over the
+//! intervals of the flux blocks: branches whose rows of `U` are parallel form one block
+//! with a scalar coordinate `ζ_j`, and the blocks are tied by the linear flux equalities.
+//! A box of block intervals is bounded by the separable Lagrangian dual `D(λ, μ)`, exact
+//! in closed form for any multipliers; the multipliers come from the box's convex
+//! relaxation (each `ζ_j²` lifted into the convex hull of its parabola over the
+//! interval), solved by a primal-dual interior point method in `O(q k² + k³)` per step,
+//! and from the exact KKT points the primal heuristics polish. A box whose bound does
+//! not exceed the best feasible pattern by more than the tolerance (`1e-9` of `n` times
+//! the largest branch weight) is closed; otherwise the block that contributes most to
+//! the relaxation gap is split, at 0 while its interval straddles it (this fixes the
+//! sign of a saturated pole: the parity of the saturated poles that must balance the
+//! flux is exactly what the separable dual cannot see), at the relaxation's value after
+//! that. A block's relaxation gap shrinks with the square of its interval's width, so
+//! the search ends; a node budget ([`CapacityOptions::max_nodes`]) bounds it, and a
+//! direction whose bound has not closed by then is reported with its gap, never as
+//! optimal. The work per direction is one relaxation where the dual of the whole box is
+//! tight (symmetric stators of `4m` poles, horseshoe pairs) and typically tens to a few
+//! hundred where it is not (odd and `4m + 2` poles, irregular stators).
 //!
-//! [`CapacityMethod::Auto`] (the default) uses the fast method and, for a direction whose
-//! separable dual is not closed, the exhaustive enumeration when it fits in `max_faces`
-//! (keeping the better of the two patterns and the lower of the two bounds); problems
-//! with `r > 2` and at most 1000 box faces are enumerated directly.
-//! [`CapacityMethod::Fast`] never falls back.
+//! [`CapacityMethod::Enumeration`] is the reference: every KKT point on every face of the
+//! box (`Σ_{k<=r} C(n,k) 2^k` faces, exponential in the free flux directions `r`), the
+//! best feasible one being the capacity. [`CapacityMethod::Fast`] is the root relaxation
+//! and its heuristics alone.
+//!
+//! The worst direction of a polar capacity is refined between grid points by a
+//! continuous (golden-section) minimization of the certified capacity
+//! ([`CapacityProblem::refine_worst`]).
 //!
 //! # Certificates ([`Certificate`])
 //!
-//! - [`Certificate::DualTight`]: a Lagrangian dual bound equals the capacity within
-//!   `1e-7` of `max(n · max_i |w_i|, capacity)`, so the pattern is globally optimal. The
-//!   enumerations bound by `t <= h(u − λ u_⊥)`, `h(v) = max_box v·(f + w)` the exact
-//!   support function over their faces (closed form on vertices and edges), minimized over
-//!   `λ`; the separable dual by `D(λ, μ)`, which is never smaller than that bound.
-//! - [`Certificate::Enumeration`]: no dual bound is tight (the attainable force set is not
-//!   convex in that direction); the capacity is the best KKT point of an exhaustive
-//!   enumeration and the gap is reported.
-//! - [`Certificate::Unproven`]: the separable dual is not tight, the exhaustive
-//!   enumeration is unavailable, and the capacity is the best feasible pattern found; the
-//!   true capacity lies in `[capacity, bound]`. The separable relaxation loses the parity
-//!   of the saturated poles: symmetric stators of `4m` poles are tight in every direction
-//!   (and so is a horseshoe pairing without bias flux, a linear programme in `β²`);
-//!   stators of `4m + 2` poles (6, 10, 14) and irregular stators generally are not, and
-//!   rely on the enumeration (free coils up to 10 poles within the default `max_faces`).
+//! - [`Certificate::DualTight`]: the dual bound of the whole box equals the capacity: the
+//!   pattern is globally optimal by duality.
+//! - [`Certificate::BranchAndBound`]: the dual of the whole box is not tight (the
+//!   attainable force set is not convex in that direction), but every box of the search
+//!   was closed: the largest bound left equals the capacity.
+//! - [`Certificate::Enumeration`]: the exhaustive enumeration's global optimum.
+//! - [`Certificate::Unproven`]: the budget ran out; the capacity is the best pattern found
+//!   and the true capacity lies in `[capacity, bound]`.
 //!
-//! Every returned pattern is checked: `|b_i| <= 1 + 1e-9`, `|f_⊥ + w_⊥| <= 1e-6 n max|w|`,
-//! and it is reachable exactly (`b = b_0 + U z`).
+//! Every returned pattern is checked: `|b_i| <= 1 + 1e-12`, the flux equalities to
+//! `1e-10`, the perpendicular force to `1e-10 n` of the largest branch weight, and it is
+//! exactly reachable (`b = b_0 + U z`).
 
-mod dual;
+mod blocks;
+mod branch;
 mod enumeration;
 mod linalg;
+mod recovery;
+mod relaxation;
+mod worst;
 
 use std::sync::OnceLock;
 
@@ -121,10 +114,14 @@ pub struct CapacityOptions {
     pub fixed_controls: Vec<(usize, f64)>,
     /// Limiting mode: coils × groups matrix tying coil currents (`None`: all free).
     pub coil_coupling: Option<Mat<f64>>,
-    /// Largest number of box faces the exhaustive enumeration may visit (default
-    /// 200 000). With [`CapacityMethod::Enumeration`] a larger problem is an error; with
-    /// the other methods it only disables the enumeration fallback.
+    /// Largest number of box faces the exhaustive enumeration
+    /// ([`CapacityMethod::Enumeration`]) may visit (default 200 000); a larger problem is
+    /// an error for that method.
     pub max_faces: usize,
+    /// Largest number of boxes the branch and bound relaxes per direction (default
+    /// 20 000); a direction whose bound has not closed by then is
+    /// [`Certificate::Unproven`] with its gap.
+    pub max_nodes: usize,
     /// Which algorithm computes each direction (default [`CapacityMethod::Auto`]).
     pub method: CapacityMethod,
 }
@@ -132,15 +129,17 @@ pub struct CapacityOptions {
 /// The algorithm of a capacity computation (see the module docs).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CapacityMethod {
-    /// The fast method of the problem's size; a direction whose dual bound it cannot close
-    /// is recomputed by the exhaustive enumeration when the face count is within
-    /// [`CapacityOptions::max_faces`], else reported as [`Certificate::Unproven`].
+    /// Branch and bound with the separable dual as the bound: every direction certified
+    /// ([`Certificate::DualTight`] or [`Certificate::BranchAndBound`]) unless the node
+    /// budget [`CapacityOptions::max_nodes`] runs out.
     #[default]
     Auto,
-    /// Exhaustive KKT enumeration of every box face (the reference method).
+    /// Exhaustive KKT enumeration of every box face (the reference method; exponential
+    /// in the number of free flux directions).
     Enumeration,
-    /// The fast method only: never the full enumeration. A direction whose dual bound is
-    /// not closed is reported as [`Certificate::Unproven`] with its gap.
+    /// The root relaxation only: [`Certificate::DualTight`] where the dual of the whole
+    /// box is tight, else the best pattern its heuristics find, [`Certificate::Unproven`]
+    /// with the gap.
     Fast,
 }
 
@@ -155,6 +154,7 @@ impl CapacityOptions {
             fixed_controls: Vec::new(),
             coil_coupling: None,
             max_faces: 200_000,
+            max_nodes: 20_000,
             method: CapacityMethod::Auto,
         }
     }
@@ -183,17 +183,19 @@ pub fn horseshoe_pairs(coils: usize) -> Result<Mat<f64>> {
 /// How a direction's capacity was established.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Certificate {
-    /// The Lagrangian dual bound equals the capacity: optimal by duality.
+    /// The Lagrangian dual bound of the whole box equals the capacity: optimal by
+    /// duality.
     DualTight,
-    /// The dual bound is not tight; the capacity is the best of an exhaustive KKT
-    /// enumeration of every box face that holds a feasible point, so it is the global
-    /// optimum all the same.
+    /// The dual bound of the whole box is not tight, but branch and bound closed it:
+    /// the largest dual bound over the boxes left open equals the capacity, so the
+    /// pattern is the global optimum ([`DirectionCapacity::nodes`] boxes were relaxed).
+    BranchAndBound,
+    /// The capacity is the best of an exhaustive KKT enumeration of every box face that
+    /// holds a feasible point (the reference method), so it is the global optimum.
     Enumeration,
-    /// Not proven optimal: the capacity is the best feasible flux pattern the fast method
-    /// found, and the true capacity lies between it and the dual bound
-    /// ([`DirectionCapacity::gap`] is the unresolved gap). Reported only when the
-    /// exhaustive enumeration is unavailable ([`CapacityMethod::Fast`], or more faces
-    /// than [`CapacityOptions::max_faces`]).
+    /// Not proven optimal: the node budget ran out before the bound closed. The capacity
+    /// is the best feasible flux pattern found and the true capacity lies between it and
+    /// [`DirectionCapacity::bound`] ([`DirectionCapacity::gap`] is the unresolved gap).
     Unproven,
 }
 
@@ -212,6 +214,8 @@ pub struct DirectionCapacity {
     pub multiplier: f64,
     /// How optimality is established.
     pub certificate: Certificate,
+    /// Number of boxes the branch and bound relaxed (0 for the enumeration).
+    pub nodes: usize,
     /// Optimal flux densities of the flux-carrying branches, T (order of
     /// [`PolarCapacity::branch_names`]).
     pub flux_density: Vec<f64>,
@@ -232,20 +236,26 @@ pub struct PolarCapacity {
     pub is_gap: Vec<bool>,
     /// One entry per direction.
     pub directions: Vec<DirectionCapacity>,
-    /// Minimum capacity over the directions, N.
+    /// Minimum capacity over all directions, N: [`CapacityProblem::polar`] refines the
+    /// grid's minimum by continuous minimization over the direction
+    /// ([`CapacityProblem::refine_worst`]); [`CapacityProblem::summarize`] reports the
+    /// grid's.
     pub min_capacity: f64,
     /// Direction of the minimum, rad.
     pub worst_direction: f64,
+    /// The certified result in the worst direction.
+    pub worst: Option<DirectionCapacity>,
     /// `A_g B_sat² / μ0`, N, when every gap has the same area `A_g` (else `None`).
     pub unit_force: Option<f64>,
     /// `min_capacity / unit_force` (spec α), when defined.
     pub alpha: Option<f64>,
     /// Largest duality gap over the directions, N.
     pub max_gap: f64,
-    /// Number of box faces an enumerated direction visits: the pruned list of a problem
-    /// with at most two free flux directions, else every box face. 0 when no direction
-    /// needed an enumeration.
+    /// Number of box faces an enumerated direction visits (0 unless the method is
+    /// [`CapacityMethod::Enumeration`]).
     pub faces: usize,
+    /// Largest number of boxes the branch and bound relaxed in one direction.
+    pub max_nodes: usize,
     /// Number of directions whose certificate is [`Certificate::Unproven`].
     pub unproven: usize,
 }
@@ -267,21 +277,14 @@ pub struct CapacityProblem {
     weight: [Vec<f64>; 2],
     external: [f64; 2],
     method: CapacityMethod,
-    max_faces: usize,
+    max_nodes: usize,
     /// Every box face, built on first use by the exhaustive enumeration.
     faces: OnceLock<Vec<Face>>,
-    /// For `r <= 2`: the faces holding a feasible point (the fast enumeration).
-    pruned: Vec<Face>,
-    /// For `r > 2`: the flux blocks of the separable dual (`None` when more linear
-    /// equalities than the dual minimizes tie the blocks).
-    blocks: Option<dual::Blocks>,
+    /// The flux blocks of the branch and bound (`None` for the enumeration).
+    blocks: Option<blocks::Blocks>,
 }
 
 const FEAS_TOL: f64 = 1e-9;
-
-/// Face count up to which [`CapacityMethod::Auto`] enumerates directly (cheaper than the
-/// separable dual and its fallback).
-const SMALL_ENUMERATION: f64 = 1000.0;
 
 fn invalid(quantity: &'static str, value: f64, valid: &str) -> MagneticsError {
     MagneticsError::InvalidParameter {
@@ -445,62 +448,62 @@ impl CapacityProblem {
             weight,
             external: options.external_load,
             method: options.method,
-            max_faces: options.max_faces,
+            max_nodes: options.max_nodes.max(1),
             faces: OnceLock::new(),
-            pruned: Vec::new(),
             blocks: None,
         };
-        let count = face_count(n, r);
-        let enumerable = count <= options.max_faces as f64;
-        if options.method != CapacityMethod::Enumeration {
-            if r <= 2 {
-                problem.pruned = problem.build_pruned_faces();
-                return Ok(problem);
-            }
-            problem.blocks = dual::Blocks::new(&problem)?;
-            if problem.blocks.is_some() || (enumerable && options.method == CapacityMethod::Auto) {
-                return Ok(problem);
-            }
-            let advice = if options.method == CapacityMethod::Fast {
-                "use CapacityMethod::Auto or CapacityMethod::Enumeration"
-            } else {
-                "raise max_faces or reduce the free controls"
-            };
-            return Err(invalid(
-                "method",
-                options.max_faces as f64,
-                &format!(
-                    "the fast method handles at most {} linear equalities among the flux \
-                     blocks of this network ({n} flux-carrying branches, {r} free flux \
-                     directions), and the exhaustive enumeration visits {count:.0} box faces \
-                     (max_faces {}); {advice}",
-                    dual::MAX_EQUALITIES,
-                    options.max_faces
+        if problem.force_scale() == 0.0 {
+            return Err(MagneticsError::InvalidParameter {
+                element: "load capacity".into(),
+                quantity: "components",
+                value: 0.0,
+                valid: format!(
+                    "force components the actuator produces: no flux-carrying branch of \
+                     this network pulls in {:?} or {:?} (e.g. a thrust actuator has no \
+                     radial force); choose the components it produces",
+                    options.components[0], options.components[1]
                 ),
+            });
+        }
+        if !problem.force_scale().is_finite() {
+            return Err(invalid(
+                "saturation",
+                bs,
+                "a saturation density whose pole forces A B_sat^2 / (2 mu0) are finite \
+                 (below about 1e150 T)",
             ));
         }
-        if !enumerable {
-            return Err(invalid(
-                "max_faces",
-                options.max_faces as f64,
-                &format!(
-                    "the exhaustive enumeration of this network visits {count:.0} box faces \
-                     ({n} flux-carrying branches, {r} free flux directions); raise max_faces \
-                     or reduce the free controls"
-                ),
-            ));
+        if options.method == CapacityMethod::Enumeration {
+            let count = face_count(n, r);
+            if count > options.max_faces as f64 {
+                return Err(invalid(
+                    "max_faces",
+                    options.max_faces as f64,
+                    &format!(
+                        "the exhaustive enumeration of this network visits {count:.0} box \
+                         faces ({n} flux-carrying branches, {r} free flux directions); raise \
+                         max_faces or use the default method"
+                    ),
+                ));
+            }
+        } else {
+            problem.blocks = Some(blocks::Blocks::new(&problem)?);
         }
         Ok(problem)
     }
 
-    /// Number of box faces an enumerated direction visits: the pruned list for `r <= 2`
-    /// with the fast methods, else every box face (`Σ_{k<=r} C(n,k) 2^k`, saturating).
+    /// Number of box faces the exhaustive enumeration visits per direction
+    /// (`Σ_{k<=r} C(n,k) 2^k`, saturating).
     pub fn face_count(&self) -> usize {
-        if self.method != CapacityMethod::Enumeration && self.r <= 2 {
-            self.pruned.len()
-        } else {
-            face_count(self.n(), self.r).min(usize::MAX as f64) as usize
-        }
+        face_count(self.n(), self.r).min(usize::MAX as f64) as usize
+    }
+
+    /// The force scale, N per unit `(B/B_sat)²`: the largest branch weight.
+    fn force_scale(&self) -> f64 {
+        self.weight
+            .iter()
+            .flat_map(|w| w.iter())
+            .fold(0.0_f64, |s, v| s.max(v.abs()))
     }
 
     /// Number of free flux directions `r` (columns of the reachable basis `U`).
@@ -527,62 +530,16 @@ impl CapacityProblem {
         if !theta.is_finite() {
             return Err(invalid("direction", theta, "a finite angle in rad"));
         }
-        match self.method {
-            CapacityMethod::Enumeration => self.enumerate_direction(self.all_faces(), theta),
-            _ if self.r <= 2 => self.enumerate_direction(&self.pruned, theta),
-            CapacityMethod::Auto if face_count(self.n(), self.r) <= SMALL_ENUMERATION => {
-                self.enumerate_direction(self.all_faces(), theta)
-            }
-            method => {
-                let enumerable = face_count(self.n(), self.r) <= self.max_faces as f64
-                    && method == CapacityMethod::Auto;
-                let fast = match &self.blocks {
-                    Some(blocks) => self.dual_direction(blocks, theta),
-                    None => Err(invalid(
-                        "method",
-                        0.0,
-                        "a network whose flux blocks the separable dual can handle",
-                    )),
-                };
-                match fast {
-                    Ok(d) if d.certificate == Certificate::DualTight => Ok(d),
-                    Ok(_) | Err(_) if enumerable => {
-                        let mut e = self.enumerate_direction(self.all_faces(), theta)?;
-                        // Keep the better feasible pattern and the sharper bound.
-                        if let Ok(d) = fast {
-                            if d.capacity > e.capacity {
-                                let bound = e.bound;
-                                e = DirectionCapacity { bound, ..d };
-                            }
-                            e.bound = e.bound.min(d.bound).max(e.capacity);
-                            e.gap = (e.bound - e.capacity).max(0.0);
-                            let wmax = self
-                                .weight
-                                .iter()
-                                .flat_map(|w| w.iter())
-                                .fold(0.0_f64, |s, v| s.max(v.abs()));
-                            let tol = 1e-7 * (wmax * self.n() as f64).max(e.capacity.abs());
-                            e.certificate = if e.gap <= tol {
-                                Certificate::DualTight
-                            } else {
-                                Certificate::Enumeration
-                            };
-                        }
-                        Ok(e)
-                    }
-                    other => other,
-                }
-            }
+        match (&self.blocks, self.method) {
+            (Some(blocks), CapacityMethod::Fast) => self.branch_direction(blocks, theta, 1),
+            (Some(blocks), _) => self.branch_direction(blocks, theta, self.max_nodes),
+            (None, _) => self.enumerate_direction(self.all_faces(), theta),
         }
     }
 
     /// Number of faces an enumerated direction of this problem visits.
     fn enumerated_faces(&self) -> usize {
-        if self.r <= 2 && self.method != CapacityMethod::Enumeration {
-            self.pruned.len()
-        } else {
-            self.faces.get().map_or(0, Vec::len)
-        }
+        self.faces.get().map_or(0, Vec::len)
     }
 
     /// Polar capacity over `directions` equally spaced directions starting at 0.
@@ -595,7 +552,13 @@ impl CapacityProblem {
             let theta = 2.0 * std::f64::consts::PI * k as f64 / directions as f64;
             list.push(self.direction(theta)?);
         }
-        Ok(self.summarize(list))
+        let worst = self.refine_worst(&list)?;
+        let mut polar = self.summarize(list);
+        polar.min_capacity = worst.capacity;
+        polar.worst_direction = worst.direction;
+        polar.alpha = polar.unit_force.map(|f| worst.capacity / f);
+        polar.worst = Some(worst);
+        Ok(polar)
     }
 
     /// Summarizes direction results into a polar curve.
@@ -613,6 +576,7 @@ impl CapacityProblem {
             .iter()
             .filter(|d| d.certificate == Certificate::Unproven)
             .count();
+        let max_nodes = directions.iter().map(|d| d.nodes).max().unwrap_or(0);
         let unit_force = match self.gap_areas.first() {
             Some(&a)
                 if self
@@ -624,7 +588,12 @@ impl CapacityProblem {
             }
             _ => None,
         };
+        let worst = directions
+            .iter()
+            .find(|d| d.direction == worst_direction)
+            .cloned();
         PolarCapacity {
+            worst,
             mode: self.mode,
             saturation: self.saturation,
             branch_names: self.names.clone(),
@@ -637,6 +606,7 @@ impl CapacityProblem {
             max_gap,
             unproven,
             faces: self.enumerated_faces(),
+            max_nodes,
         }
     }
 }

@@ -1,0 +1,352 @@
+//! Branch and bound over the block intervals, with the separable dual as the bound.
+//!
+//! A node is a box of block intervals. Its bound is the exact dual `D(λ, μ)` at the
+//! multipliers of its convex relaxation ([`super::relaxation`]), sharpened by the exact
+//! multipliers of any KKT point polished inside it; its incumbents come from the primal
+//! heuristics of [`super::recovery`]. A node whose bound does not exceed the incumbent by
+//! more than the tolerance is closed. Otherwise the block that contributes most to the
+//! relaxation gap, `a_j(λ) (s_j − ζ_j²)` (a convex block whose lifted square lies on the
+//! chord, not the parabola), is split: at 0 while its interval straddles 0 (this fixes
+//! the sign of a saturated pole, which is exactly what the separable dual cannot see:
+//! the parity of the saturated poles that must balance the flux), else at the
+//! relaxation's value. The relaxation gap of a block shrinks with the square of its
+//! interval's width, so the search terminates; nodes are taken best-first, so the
+//! largest open bound is always known and the gap is reported if the node budget runs
+//! out. When the problem is invariant under `ζ → −ζ` (no offset flux), one block's
+//! sign is fixed at the root.
+//!
+//! The capacity is certified when the largest bound of the open nodes is within the
+//! tolerance of a feasible pattern: [`Certificate::DualTight`] when the root closes,
+//! [`Certificate::BranchAndBound`] when the tree does.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use super::blocks::{Blocks, Direction};
+use super::recovery::Candidate;
+use super::relaxation::{Relaxed, Workspace, relax};
+use super::{CapacityProblem, Certificate, DirectionCapacity, invalid};
+use crate::error::Result;
+
+/// Relative tolerance of the certificate: the bound may exceed the capacity by this much
+/// of the force scale (largest branch weight times the number of branches).
+pub(super) const CERTIFICATE_TOL: f64 = 1e-9;
+
+/// Equality violation (scaled) above which a relaxation is infeasible.
+const INFEASIBLE: f64 = 1e-7;
+
+/// Smallest interval the search splits (in block units).
+const MIN_SPLIT: f64 = 1e-9;
+
+/// An open node.
+#[derive(Debug)]
+struct Node {
+    bound: f64,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    relaxed: Relaxed,
+}
+
+impl PartialEq for Node {
+    fn eq(&self, other: &Self) -> bool {
+        self.bound.total_cmp(&other.bound) == Ordering::Equal
+    }
+}
+impl Eq for Node {}
+impl PartialOrd for Node {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Node {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.bound.total_cmp(&other.bound)
+    }
+}
+
+/// The outcome of a search (scaled units).
+#[derive(Debug)]
+pub(super) struct Search {
+    pub(super) best: Option<Candidate>,
+    /// Largest bound of any node left open (or the incumbent when all closed).
+    pub(super) bound: f64,
+    pub(super) nodes: usize,
+    /// The bound of the whole box.
+    pub(super) root_bound: f64,
+    pub(super) closed: bool,
+}
+
+/// State of one search.
+struct Tree<'a> {
+    blocks: &'a Blocks,
+    d: &'a Direction,
+    tol: f64,
+    perp_tol: f64,
+    ws: Workspace,
+    best: Option<Candidate>,
+    nodes: usize,
+}
+
+impl Tree<'_> {
+    fn incumbent(&self) -> f64 {
+        self.best.as_ref().map_or(f64::NEG_INFINITY, |c| c.t)
+    }
+
+    /// Relaxes `[lo, hi]`, updates the incumbent and returns the node if it stays open
+    /// (tightened); writes the node's bound into `bound_out`.
+    fn evaluate(
+        &mut self,
+        lo: Vec<f64>,
+        hi: Vec<f64>,
+        parent: Option<&Relaxed>,
+        bound_out: &mut f64,
+    ) -> Option<Node> {
+        let cutoff = self.incumbent() + self.tol;
+        // Cheap bounds first: the dual at the parent's and the incumbent's multipliers.
+        let mut cheap = f64::INFINITY;
+        if let Some(p) = parent {
+            cheap = cheap.min(self.blocks.dual_value(self.d, &lo, &hi, p.lam, &p.mu));
+        }
+        if let Some(c) = &self.best {
+            cheap = cheap.min(self.blocks.dual_value(self.d, &lo, &hi, c.lam, &c.mu));
+        }
+        if cheap <= cutoff {
+            *bound_out = cheap;
+            return None;
+        }
+        self.nodes += 1;
+        let relaxed = relax(
+            self.blocks,
+            self.d,
+            &lo,
+            &hi,
+            cutoff,
+            0.1 * self.tol,
+            &mut self.ws,
+        );
+        *bound_out = relaxed.bound;
+        if relaxed.bound <= cutoff || relaxed.violation > INFEASIBLE {
+            return None;
+        }
+        let mut bound = relaxed.bound;
+        // The Newton polish is the costly heuristic: at the root, and on every new
+        // incumbent (to make it an exact KKT point); elsewhere only the cheap ones.
+        if let Some(mut c) = self
+            .blocks
+            .recover(self.d, &relaxed, self.perp_tol, parent.is_none())
+        {
+            if c.t > self.incumbent()
+                && let Some(p) =
+                    self.blocks
+                        .polished(self.d, c.zeta.clone(), c.lam, &c.mu, self.perp_tol)
+                && p.t >= c.t - self.tol
+            {
+                c = p;
+            }
+            // The KKT multipliers of a pattern inside the node bound it too.
+            if (0..lo.len()).all(|j| c.zeta[j] >= lo[j] - 1e-12 && c.zeta[j] <= hi[j] + 1e-12) {
+                bound = bound.min(self.blocks.dual_value(self.d, &lo, &hi, c.lam, &c.mu));
+            }
+            if c.t > self.incumbent() {
+                self.best = Some(c);
+            }
+        }
+        *bound_out = bound;
+        let cutoff = self.incumbent() + self.tol;
+        if bound <= cutoff {
+            return None;
+        }
+        Some(Node {
+            bound,
+            lo,
+            hi,
+            relaxed,
+        })
+    }
+
+    /// The two children of `node`, split at [`Tree::split`], or `None` when every
+    /// interval is too narrow.
+    fn children(&self, node: &Node) -> Option<[(Vec<f64>, Vec<f64>); 2]> {
+        let (j, at) = self.split(node)?;
+        let (mut left_hi, mut right_lo) = (node.hi.clone(), node.lo.clone());
+        left_hi[j] = at;
+        right_lo[j] = at;
+        Some([(node.lo.clone(), left_hi), (right_lo, node.hi.clone())])
+    }
+
+    /// The block to split and where, or `None` when every interval is too narrow.
+    fn split(&self, node: &Node) -> Option<(usize, f64)> {
+        let r = &node.relaxed;
+        let mut best: Option<(f64, usize)> = None;
+        let mut widest: Option<(f64, usize)> = None;
+        for j in 0..node.lo.len() {
+            let w = node.hi[j] - node.lo[j];
+            if w <= MIN_SPLIT {
+                continue;
+            }
+            // The lift's violation weighted by the block's forces in both directions: a
+            // block flat in the Lagrangian can still carry the perpendicular force.
+            let weight = self.d.cu[j][0].abs() + self.d.cp[j][0].abs();
+            let z = r.zeta[j].clamp(node.lo[j], node.hi[j]);
+            let score = weight * (r.s[j] - z * z).max(0.0);
+            if best.is_none_or(|(s, _)| score > s) {
+                best = Some((score, j));
+            }
+            let size = w * w * weight;
+            if widest.is_none_or(|(s, _)| size > s) {
+                widest = Some((size, j));
+            }
+        }
+        let j = match best {
+            Some((s, j)) if s > 0.0 => j,
+            _ => widest?.1,
+        };
+        let (l, h) = (node.lo[j], node.hi[j]);
+        let w = h - l;
+        let at = if l + 0.05 * w < 0.0 && 0.0 < h - 0.05 * w {
+            0.0
+        } else {
+            r.zeta[j].clamp(l + 0.1 * w, h - 0.1 * w)
+        };
+        Some((j, at))
+    }
+}
+
+/// Best-first branch and bound of the direction `d`, visiting at most `max_nodes` nodes.
+pub(super) fn search(blocks: &Blocks, d: &Direction, branches: usize, max_nodes: usize) -> Search {
+    let size = branches.max(1) as f64;
+    let mut tree = Tree {
+        blocks,
+        d,
+        tol: CERTIFICATE_TOL * size,
+        perp_tol: 1e-10 * size,
+        ws: Workspace::default(),
+        best: None,
+        nodes: 0,
+    };
+    let mut heap = BinaryHeap::new();
+    let mut root_bound = f64::NEG_INFINITY;
+    let mut ignored = f64::NEG_INFINITY;
+    if let Some(root) = tree.evaluate(blocks.lo.clone(), blocks.hi.clone(), None, &mut root_bound) {
+        match (blocks.symmetric, tree.split(&root)) {
+            // Mirror symmetry: a block's sign may be fixed at the root.
+            (true, Some((j, _))) if blocks.lo[j] < 0.0 && blocks.hi[j] > 0.0 => {
+                let mut lo = blocks.lo.clone();
+                lo[j] = 0.0;
+                if let Some(node) =
+                    tree.evaluate(lo, blocks.hi.clone(), Some(&root.relaxed), &mut ignored)
+                {
+                    heap.push(node);
+                }
+            }
+            _ => heap.push(root),
+        }
+    }
+    let mut final_bound = f64::NEG_INFINITY;
+    let mut closed = true;
+    while let Some(node) = heap.pop() {
+        if node.bound <= tree.incumbent() + tree.tol {
+            continue;
+        }
+        if tree.nodes >= max_nodes {
+            final_bound = final_bound.max(node.bound);
+            closed = false;
+            break;
+        }
+        let Some(children) = tree.children(&node) else {
+            final_bound = final_bound.max(node.bound);
+            closed = false;
+            continue;
+        };
+        for (clo, chi) in children {
+            if let Some(child) = tree.evaluate(clo, chi, Some(&node.relaxed), &mut ignored) {
+                heap.push(child);
+            }
+        }
+        if heap.len() > 4 * max_nodes {
+            break;
+        }
+    }
+    let open = heap
+        .iter()
+        .map(|n| n.bound)
+        .filter(|&b| b > tree.incumbent() + tree.tol)
+        .fold(final_bound, f64::max);
+    closed &= open <= tree.incumbent() + tree.tol;
+    // The incumbent as an exact KKT point (the heuristics' patterns are only as exact
+    // as the iterate they came from).
+    if let Some(c) = &tree.best
+        && let Some(p) = blocks.polished(d, c.zeta.clone(), c.lam, &c.mu, tree.perp_tol)
+        && p.t >= c.t - tree.tol
+    {
+        tree.best = Some(p);
+    }
+    if let Some(c) = &tree.best {
+        // The whole box's dual at the optimum's own multipliers: tight where the
+        // separable dual alone proves the optimum.
+        root_bound = root_bound.min(blocks.dual_value(d, &blocks.lo, &blocks.hi, c.lam, &c.mu));
+    }
+    Search {
+        bound: open.max(tree.incumbent()),
+        best: tree.best,
+        nodes: tree.nodes,
+        root_bound,
+        closed,
+    }
+}
+
+impl CapacityProblem {
+    /// Capacity in direction `theta` by branch and bound (at most `max_nodes` nodes; one
+    /// node is the root relaxation alone).
+    pub(super) fn branch_direction(
+        &self,
+        blocks: &Blocks,
+        theta: f64,
+        max_nodes: usize,
+    ) -> Result<DirectionCapacity> {
+        let none = || {
+            invalid(
+                "direction",
+                theta,
+                "a direction in which the actuator (with the external load) can produce a \
+                 force: no admissible flux pattern is aligned with it",
+            )
+        };
+        if !blocks.feasible {
+            return Err(none());
+        }
+        let scale = self.force_scale();
+        let d = blocks.direction(theta, self.external, scale);
+        let s = search(blocks, &d, self.n(), max_nodes);
+        let Some(best) = s.best else {
+            return Err(none());
+        };
+        let (b, ok) = blocks.densities(self, &best.zeta);
+        if !ok {
+            return Err(none());
+        }
+        let f = self.force(&b);
+        let force = [f[0] + self.external[0], f[1] + self.external[1]];
+        let capacity = theta.cos() * force[0] + theta.sin() * force[1];
+        let bound = (s.bound * scale).max(capacity);
+        let tol = CERTIFICATE_TOL * self.n().max(1) as f64 * scale;
+        let certificate = if s.closed && s.root_bound * scale <= capacity + tol {
+            Certificate::DualTight
+        } else if s.closed {
+            Certificate::BranchAndBound
+        } else {
+            Certificate::Unproven
+        };
+        Ok(DirectionCapacity {
+            direction: theta,
+            capacity,
+            bound,
+            gap: (bound - capacity).max(0.0),
+            multiplier: best.lam,
+            certificate,
+            nodes: s.nodes,
+            flux_density: b.iter().map(|v| v * self.saturation).collect(),
+            force,
+        })
+    }
+}
