@@ -833,7 +833,7 @@ fn read_catalog(
             let path = t.key_path("file");
             let file = cx.string(n, &path)?;
             let full = base_dir.join(&file);
-            let text = match std::fs::read_to_string(&full) {
+            let text = match crate::input::read_text(&full) {
                 Ok(s) => s,
                 Err(e) => {
                     cx.push(

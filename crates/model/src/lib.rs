@@ -11,6 +11,7 @@
 //!   `[state_space]` files into an [`LtiModel`] holding an [`LtiSystem`];
 //! - [`units`]: [`units::Dimension`], [`units::parse_quantity`] (`"0.5 mm"`, `"8000 rpm"`);
 //! - [`matrix_file`]: `.npy` and CSV matrix readers;
+//! - [`input`]: the bounded reader every input file goes through ([`input::MAX_INPUT_BYTES`]);
 //! - [`load_actuator_model`] / [`parse_actuator_model`] read `[actuator]` files (a
 //!   general magnetic network or a builder form, with selection and operating point)
 //!   into an [`ActuatorModel`]; [`parse_pose`], [`parse_controls`], [`parse_range`]
@@ -49,6 +50,7 @@ mod actuator_model;
 mod design_model;
 mod document;
 mod error;
+pub mod input;
 mod lgmss_model;
 mod lti_model;
 pub mod matrix_file;

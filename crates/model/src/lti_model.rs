@@ -123,12 +123,13 @@ pub fn load_lti_model(path: &Path) -> Result<LtiModel, ModelError> {
 /// file is a [`ModelError`] whose help names an example of the kind expected.
 pub(crate) fn read_model_file(path: &Path, hint: &str) -> Result<(String, String), ModelError> {
     let name = path.display().to_string();
-    let source = std::fs::read_to_string(path).map_err(|e| {
+    let source = crate::input::read_text(path).map_err(|e| {
+        let help = e.help().unwrap_or_else(|| hint.to_string());
         ModelError::new(
             &name,
             None,
             vec![
-                Issue::new(IssueKind::Io, format!("cannot read model file {name}: {e}")).help(hint),
+                Issue::new(IssueKind::Io, format!("cannot read model file {name}: {e}")).help(help),
             ],
         )
     })?;

@@ -36,6 +36,14 @@ pub enum MatrixFileError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// The file is a directory, too large, or an endless device or pipe.
+    #[error("cannot read {}: {source}", .path.display())]
+    Input {
+        /// The path tried.
+        path: PathBuf,
+        /// Why it was refused.
+        source: crate::input::InputError,
+    },
     /// The extension is neither `.npy` nor `.csv`.
     #[error("{} has an unsupported extension; matrix files must end in .npy or .csv", .path.display())]
     Extension {
@@ -146,10 +154,18 @@ pub fn read_matrix_file(path: &Path) -> Result<MatrixData, MatrixFileError> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    // Bounded: a matrix file larger than MAX_INPUT_BYTES, or an endless device, is
+    // refused (crate::input).
     let read = || {
-        std::fs::read(path).map_err(|source| MatrixFileError::Io {
-            path: path.to_path_buf(),
-            source,
+        crate::input::read_bounded(path, crate::input::MAX_INPUT_BYTES).map_err(|e| match e {
+            crate::input::InputError::Io { source, .. } => MatrixFileError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            other => MatrixFileError::Input {
+                path: path.to_path_buf(),
+                source: other,
+            },
         })
     };
     match ext.as_deref() {
