@@ -36,6 +36,7 @@ struct FieldOutput {
 pub fn run(args: &FieldArgs) -> Result<(), CliError> {
     let model = crate::lgmss::load(&args.file)?;
     let points = read_points(&args.points)?;
+    crate::limits::field_points(points.len(), args.gradients).check()?;
     let array = model.suspension.array();
     let currents = match &args.currents {
         Some(text) => parse_currents(text, array.len())?,
@@ -120,32 +121,26 @@ pub fn run(args: &FieldArgs) -> Result<(), CliError> {
     print(&table.to_text())
 }
 
-/// `--currents "1, -2.5, ..."`: one value in A per coil.
+/// `--currents "1, -2.5 A, 300 mA, ..."`: one current per coil, A or with a unit.
 fn parse_currents(text: &str, coils: usize) -> Result<Vec<f64>, CliError> {
-    let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
-    match values {
-        Ok(v) if v.len() == coils && v.iter().all(|x| x.is_finite()) => Ok(v),
-        Ok(v) => Err(CliError::argument(
-            format!(
-                "--currents {text:?} has {} values, the array has {coils} coils",
-                v.len()
-            ),
-            format!("give {coils} finite currents in A, comma separated"),
-        )),
-        Err(e) => Err(CliError::argument(
-            format!("--currents {text:?}: {e}"),
-            format!("give {coils} currents in A, comma separated, e.g. \"1.5, -2, ...\""),
-        )),
-    }
+    crate::quantity::list(
+        "--currents",
+        text,
+        ambkit_model::units::Dimension::CURRENT,
+        crate::quantity::Bare::si("A"),
+        coils,
+        "coil currents (one per coil)",
+    )
 }
 
 /// Points from a CSV file: three columns x, y, z (m); blank lines and `#` comments
 /// are skipped; a first row that is not numeric is a header.
 fn read_points(path: &Path) -> Result<Vec<[f64; 3]>, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = ambkit_model::input::read_text(path).map_err(|e| {
         CliError::argument(
             format!("cannot read --points {}: {e}", path.display()),
-            "give a CSV file with columns x, y, z in metres",
+            e.help()
+                .unwrap_or_else(|| "give a CSV file with columns x, y, z in metres".into()),
         )
     })?;
     let mut points = Vec::new();

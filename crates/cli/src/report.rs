@@ -79,7 +79,7 @@ enum FileKind {
 /// What `path` defines: `[rotor]`, `[lgmss]`, `[actuator]` or `[requirements]` (a
 /// design spec) headers decide; anything else is read as an LTI model.
 fn file_kind(path: &Path) -> FileKind {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    let Ok(text) = ambkit_model::input::read_text(path) else {
         return FileKind::Lti;
     };
     let headers = [
@@ -158,11 +158,11 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
     let name = model.display_name();
     let sys = model.to_state_space()?;
     let mut section = Section::new(name.clone()).paragraph(format!(
-        "Source: {}. {} states, {} inputs, {} outputs, {}.",
+        "Source: {}. {}, {}, {}, {}.",
         model.file,
-        sys.states(),
-        sys.inputs(),
-        sys.outputs(),
+        ambkit_report::count(sys.states(), "state"),
+        ambkit_report::count(sys.inputs(), "input"),
+        ambkit_report::count(sys.outputs(), "output"),
         sys.timebase()
     ));
     if let Some(d) = &model.info.description {

@@ -1,4 +1,6 @@
-//! Atomic file writes: a reader sees the old file or the new one, never half.
+//! Atomic file writes: a reader sees the old file or the new one, never half; and
+//! [`write_output`], the one writer of every output file, which writes devices and
+//! pipes directly instead of replacing them.
 
 use std::ffi::OsString;
 use std::fs::{self, File, OpenOptions};
@@ -74,6 +76,64 @@ pub fn write_atomic(path: impl AsRef<Path>, bytes: impl AsRef<[u8]>) -> Result<(
         let _ = fs::remove_file(&temp_path);
     }
     renamed
+}
+
+/// Writes an output file: `bytes` go to a character device, a FIFO or a socket that
+/// already exists at `path` directly (opened for writing, never replaced), and to
+/// anything else (a regular file, a new path) atomically by [`write_atomic`].
+///
+/// Renaming a temporary file over `/dev/null` or over a named pipe would replace the
+/// device or the pipe with a regular file; this writes through it instead.
+///
+/// # Errors
+/// As [`write_atomic`]; [`ReportError::Io`] naming the device when opening or writing
+/// it fails.
+///
+/// ```
+/// let dir = tempfile::tempdir()?;
+/// let path = dir.path().join("run.csv");
+/// ambkit_report::write_output(&path, "t,x\n")?;
+/// assert_eq!(std::fs::read_to_string(&path)?, "t,x\n");
+/// # #[cfg(unix)]
+/// ambkit_report::write_output("/dev/null", "discarded")?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn write_output(path: impl AsRef<Path>, bytes: impl AsRef<[u8]>) -> Result<()> {
+    let path = path.as_ref();
+    if is_special(path) {
+        let io = |action, source| ReportError::Io {
+            action,
+            path: path.to_path_buf(),
+            source,
+        };
+        let mut file = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(|e| io("open", e))?;
+        return file
+            .write_all(bytes.as_ref())
+            .and_then(|()| file.flush())
+            .map_err(|e| io("write to", e));
+    }
+    write_atomic(path, bytes)
+}
+
+/// True when `path` exists and is a character device, a FIFO or a socket (followed
+/// through symbolic links): something to write through, not to replace.
+pub fn is_special(path: &Path) -> bool {
+    let Ok(meta) = fs::metadata(path) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = meta.file_type();
+        t.is_char_device() || t.is_fifo() || t.is_socket()
+    }
+    #[cfg(not(unix))]
+    {
+        !meta.is_file() && !meta.is_dir()
+    }
 }
 
 /// Creates a new, unique temporary file in `directory`.
@@ -160,6 +220,25 @@ mod tests {
             "{error}"
         );
         assert!(error.to_string().contains("plain"));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_are_written_through_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        write_output("/dev/null", b"discarded").unwrap();
+        assert!(
+            fs::metadata("/dev/null")
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let regular = dir.path().join("plot.svg");
+        write_output(&regular, b"<svg/>").unwrap();
+        assert_eq!(fs::read(&regular).unwrap(), b"<svg/>");
+        assert!(!is_special(&regular));
+        assert!(is_special(Path::new("/dev/null")));
     }
 
     #[test]
