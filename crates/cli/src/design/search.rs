@@ -253,7 +253,16 @@ pub fn run(args: &DesignSearchArgs) -> Result<(), CliError> {
         ));
     }
     plan.options.keep_cloud = args.plot.is_some();
-    let total = plan.space.len()?;
+    let total = plan.space.len().map_err(|_| {
+        CliError::argument(
+            format!(
+                "{}: the [search] table gives more than 2^64 candidates",
+                spec.file
+            ),
+            "list fewer values (or smaller `count`s) in [search]",
+        )
+    })?;
+    crate::limits::design_search(&spec.file, total, plan.options.keep_cloud).check()?;
     let bar = progress_bar(total, args.common.quiet || args.common.json);
     let outcome = search(
         &req,

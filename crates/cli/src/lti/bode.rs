@@ -34,6 +34,8 @@ pub fn run(args: &BodeArgs) -> Result<(), CliError> {
             "give b and c in [state_space], or use a [transfer_function]",
         ));
     }
+    crate::limits::frequency_sweep(args.points, sys.inputs() * sys.outputs(), sys.states())
+        .check()?;
     let omega = frequencies(args, &sys)?;
     let method = match args.method {
         BodeMethod::Auto => FrequencyMethod::Auto,

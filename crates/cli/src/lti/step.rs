@@ -48,6 +48,7 @@ pub fn run(args: &StepArgs) -> Result<(), CliError> {
             "give b and c in [state_space], or use a [transfer_function]",
         ));
     }
+    crate::limits::step_response(args.points, sys.inputs(), sys.outputs(), sys.states()).check()?;
     let options = ResponseOptions {
         duration,
         samples: Some(args.points),

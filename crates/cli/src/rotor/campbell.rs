@@ -34,7 +34,7 @@ pub fn run(args: &CampbellArgs) -> Result<(), CliError> {
         "--speeds",
         &args.speeds,
         Dimension::ANGULAR_VELOCITY,
-        "rpm",
+        crate::quantity::Bare::RPM,
         41,
     )?;
     if args.count == 0 {
@@ -43,6 +43,14 @@ pub fn run(args: &CampbellArgs) -> Result<(), CliError> {
             "give at least one mode, e.g. --count 8",
         ));
     }
+    crate::limits::dense_sweep(
+        format!("--speeds {:?} ({n} speeds)", args.speeds),
+        "the Campbell diagram",
+        n,
+        2 * super::dofs(&model),
+        4 * args.count,
+    )
+    .check()?;
     let speeds = super::linspace(lo, hi, n);
     let options = CampbellOptions {
         count: args.count,

@@ -56,9 +56,17 @@ pub fn run(args: &CsmapArgs) -> Result<(), CliError> {
         "--stiffness",
         &args.stiffness,
         Dimension::STIFFNESS,
-        "N/m",
+        crate::quantity::Bare::si("N/m"),
         41,
     )?;
+    crate::limits::dense_sweep(
+        format!("--stiffness {:?} ({points} points)", args.stiffness),
+        "the critical speed map",
+        points,
+        super::dofs(&model),
+        args.count,
+    )
+    .check()?;
     let options = CriticalSpeedMapOptions {
         stiffness_min: lo,
         stiffness_max: hi,

@@ -25,8 +25,13 @@ struct SweepOutput<'a> {
 /// Runs the subcommand.
 pub fn run(args: &BandwidthSweepArgs) -> Result<(), CliError> {
     let model = crate::rotor::load(&args.file)?;
-    let (lo, hi, points) =
-        crate::rotor::range_arg("--pole", &args.pole, Dimension::FREQUENCY, "Hz", 41)?;
+    let (lo, hi, points) = crate::rotor::range_arg(
+        "--pole",
+        &args.pole,
+        Dimension::FREQUENCY,
+        crate::quantity::Bare::si("Hz"),
+        41,
+    )?;
     if args.modes == 0 {
         return Err(CliError::argument(
             "--modes 0: there is nothing to report",
@@ -34,7 +39,15 @@ pub fn run(args: &BandwidthSweepArgs) -> Result<(), CliError> {
         ));
     }
     // Checks the loop exists (and assembles) before the sweep.
-    super::closed_loop(&model, model.speed)?;
+    let cl = super::closed_loop(&model, model.speed)?;
+    crate::limits::dense_sweep(
+        format!("--pole {:?} ({points} points)", args.pole),
+        "the bandwidth sweep",
+        points,
+        cl.system.states(),
+        2 * args.modes,
+    )
+    .check()?;
     let structural = model.structural_model(model.speed)?;
     let build = |hz: f64| {
         assemble(

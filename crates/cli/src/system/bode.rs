@@ -71,6 +71,7 @@ pub fn run(args: &SystemBodeArgs) -> Result<(), CliError> {
     let speed = super::speed(&model, &args.speed)?;
     let cl = super::closed_loop(&model, speed)?;
     let sys = cl.channel(&args.input, &args.output)?;
+    crate::limits::frequency_sweep(args.points, 1, sys.states()).check()?;
     let omega = frequencies(&args.from, &args.to, args.points, &sys)?;
     let response = frequency_response(&sys, &omega, &FrequencyOptions::default())?;
     let data = bode(&response, sys.names());

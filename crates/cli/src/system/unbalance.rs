@@ -52,9 +52,22 @@ pub fn run(args: &UnbalanceArgs) -> Result<(), CliError> {
         "--speeds",
         &args.speeds,
         Dimension::ANGULAR_VELOCITY,
-        "rpm",
+        crate::quantity::Bare::RPM,
         81,
     )?;
+    let outputs = if model.has_control() {
+        2 * (model.sensors.len() + model.actuators.len())
+    } else {
+        2 * model.unbalances.len()
+    };
+    crate::limits::dense_sweep(
+        format!("--speeds {:?} ({n} speeds)", args.speeds),
+        "the unbalance response",
+        n,
+        crate::rotor::dofs(&model),
+        2 * outputs,
+    )
+    .check()?;
     let speeds = crate::rotor::linspace(lo, hi, n);
     let response: UnbalanceResponse = if model.has_control() {
         let structural = model.structural_model(model.speed)?;
