@@ -2,7 +2,6 @@
 //! rotor over a grid of positions at fixed coil currents (not the linearization).
 
 use ambkit_magnetics::{PreparedNetwork, Wrench};
-use ambkit_model::parse_range;
 use ambkit_model::units::Dimension;
 use serde::Serialize;
 
@@ -107,14 +106,23 @@ pub fn run(args: &ForceMapArgs) -> Result<(), CliError> {
     ])
     .title("Force through the grid centre (full grid: --json)")
     .number_format(ambkit_report::NumberFormat::significant(6));
+    // Forces below ROUND_OFF of the largest force on the grid print as 0.
+    let scale =
+        ambkit_report::number::scale_of(map.iter().flatten().flat_map(|w| w.force.iter().copied()));
+    let tidy =
+        |v: f64| ambkit_report::number::round_off(v, scale, ambkit_report::number::ROUND_OFF);
     for k in 0..xs.len().max(ys.len()) {
         let cell =
             |v: Option<f64>| v.map_or(ambkit_report::Cell::from(""), ambkit_report::Cell::from);
         table.push_row([
             cell(xs.get(k).map(|x| x * 1e6)),
-            cell(map.get(k).map(|row| row[jc].force[0])),
+            cell(map.get(k).map(|row| tidy(row[jc].force[0]))),
             cell(ys.get(k).map(|y| y * 1e6)),
-            cell(map.get(ic).and_then(|row| row.get(k)).map(|w| w.force[1])),
+            cell(
+                map.get(ic)
+                    .and_then(|row| row.get(k))
+                    .map(|w| tidy(w.force[1])),
+            ),
         ])?;
     }
     text.push_str(&table.to_text());
@@ -130,18 +138,12 @@ fn fmt(v: f64) -> String {
 
 /// `points` evenly spaced values over a RANGE argument.
 fn axis(flag: &str, text: &str, points: usize) -> Result<Vec<f64>, CliError> {
-    let (lo, hi) = parse_range(text, Dimension::LENGTH).map_err(|e| {
-        CliError::argument(
-            format!("{flag} {text:?}: {e}"),
-            "write a range of lengths, e.g. \"-0.3 mm..0.3 mm\"",
-        )
-    })?;
-    if lo >= hi {
-        return Err(CliError::argument(
-            format!("{flag} {text:?} is empty: the start must be below the end"),
-            "write e.g. \"-0.3 mm..0.3 mm\"",
-        ));
-    }
+    let (lo, hi) = crate::quantity::range_ends(
+        flag,
+        text,
+        Dimension::LENGTH,
+        crate::quantity::Bare::si("m"),
+    )?;
     let n = points - 1;
     Ok((0..=n)
         .map(|k| lo + (hi - lo) * k as f64 / n as f64)

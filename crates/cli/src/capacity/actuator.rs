@@ -155,16 +155,12 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
             "give 1 to 3600 directions",
         ));
     }
-    let saturation = ambkit_model::units::parse_quantity(
+    let saturation = crate::quantity::positive(
+        "--saturation",
         &args.saturation,
         ambkit_model::units::Dimension::MAGNETIC_FLUX_DENSITY,
-    )
-    .map_err(|e| {
-        CliError::argument(
-            format!("--saturation {:?}: {e}", args.saturation),
-            "write a flux density, e.g. --saturation \"1.2 T\"",
-        )
-    })?;
+        crate::quantity::Bare::si("T"),
+    )?;
     let mode = match args.mode {
         CapacityModeArg::CurrentLaw => CapacityMode::CurrentLaw,
         CapacityModeArg::Limiting => CapacityMode::Limiting,

@@ -24,7 +24,7 @@ use ambkit_levitation::{
     ControlMode, ForceModel, ScenarioKind, SimulationOptions, SimulationResult, Simulator,
 };
 use ambkit_model::LgmssModel;
-use ambkit_model::units::{Dimension, parse_quantity};
+use ambkit_model::units::Dimension;
 use ambkit_report::simulation as render;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -33,6 +33,7 @@ use super::fmt;
 use crate::args::LgmssSimulateArgs;
 use crate::error::CliError;
 use crate::output::{print, print_json, write_file};
+use crate::quantity::{self, Bare};
 
 /// The JSON contract of `lgmss simulate --json`: the summary, then the time
 /// series at the sample interval (`currents_A[i][n]` is coil `n` at
@@ -73,25 +74,9 @@ struct SimulateOutput {
     currents_A: Vec<Vec<f64>>,
 }
 
-/// The digital controller's sample time from the command line: seconds, or a
-/// time with a unit ("1 ms").
-fn sample_time_arg(text: &str) -> Result<f64, CliError> {
-    let t = text.trim();
-    let parsed = match t.parse::<f64>() {
-        Ok(v) => Ok(v),
-        Err(_) => parse_quantity(t, Dimension::TIME).map_err(|e| e.to_string()),
-    };
-    match parsed {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(CliError::argument(
-            format!("--sample-time {text:?} is {v} s, not a positive finite time"),
-            "give a positive time, e.g. --sample-time \"1 ms\" or --sample-time 0.001",
-        )),
-        Err(e) => Err(CliError::argument(
-            format!("--sample-time {text:?}: {e}"),
-            "give seconds (--sample-time 0.001) or a time with a unit (--sample-time \"1 ms\")",
-        )),
-    }
+/// A time option: seconds, or a time with a unit ("1 ms"); finite and positive.
+fn time_arg(flag: &str, text: &str) -> Result<f64, CliError> {
+    quantity::positive(flag, text, Dimension::TIME, Bare::si("s"))
 }
 
 /// One sentence on the run.
@@ -158,6 +143,51 @@ pub fn report_subsection(model: &LgmssModel) -> Result<ambkit_report::Section, C
     Ok(section)
 }
 
+/// The size policy: the samples kept (duration / --sample) and the steps taken
+/// (duration / --step for the fixed-step integrators, duration / --sample-time for the
+/// digital controller), refused up front when above the caps.
+fn size_check(
+    args: &LgmssSimulateArgs,
+    options: &SimulationOptions,
+    duration: f64,
+    coils: usize,
+) -> Result<(), CliError> {
+    let samples = duration / options.sample_interval + 1.0;
+    let (option, steps) = match (options.control, options.integrator) {
+        (ControlMode::DigitalLqr { sample_time, .. }, _) => (
+            args.sample_time
+                .as_ref()
+                .map(|t| format!("--sample-time {t:?}")),
+            Some(duration / sample_time),
+        ),
+        (_, Integrator::Rk4 { step } | Integrator::Rosenbrock { step }) => (
+            args.step.as_ref().map(|t| format!("--step {t:?}")),
+            Some(duration / step),
+        ),
+        _ => (None, None),
+    };
+    let duration_text = match &args.duration {
+        Some(t) => format!("--duration {t:?}"),
+        None => format!("the default --duration of {} s", fmt(duration)),
+    };
+    let sample_text = match &args.sample {
+        Some(t) => format!("{duration_text} with --sample {t:?}"),
+        None => format!("{duration_text} with the default --sample of 1 ms"),
+    };
+    // time, 13 states, the commanded yaw, 3 attitude errors, the currents.
+    let numbers = 1 + 13 + 1 + 3 + coils;
+    let written = args.csv.is_some() || args.common.json;
+    crate::limits::simulation(sample_text, samples, numbers, written, None).check()?;
+    if let Some(steps) = steps {
+        let step_text = match option {
+            Some(o) => format!("{duration_text} with {o}"),
+            None => duration_text,
+        };
+        crate::limits::simulation(step_text, 0.0, 0, false, Some(steps)).check()?;
+    }
+    Ok(())
+}
+
 fn progress_bar(quiet: bool) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
@@ -221,7 +251,7 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
     options.computation_delay = args.delay;
     if digital {
         let sample_time = match &args.sample_time {
-            Some(text) => sample_time_arg(text)?,
+            Some(text) => time_arg("--sample-time", text)?,
             None => DEFAULT_SAMPLE_TIME,
         };
         options.control = ControlMode::DigitalLqr {
@@ -229,13 +259,26 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
             substeps: 1,
         };
     }
+    let step = args
+        .step
+        .as_deref()
+        .map(|t| time_arg("--step", t))
+        .transpose()?;
     options.integrator = match args.integrator.as_deref().unwrap_or("dopri") {
-        "dopri" => options.integrator,
+        "dopri" => {
+            if step.is_some() {
+                return Err(CliError::argument(
+                    "--step applies to the fixed-step integrators (rk4, rosenbrock)",
+                    "drop --step (dopri chooses its own steps) or use --integrator rk4|rosenbrock",
+                ));
+            }
+            options.integrator
+        }
         "rk4" => Integrator::Rk4 {
-            step: args.step.unwrap_or(1e-5),
+            step: step.unwrap_or(1e-5),
         },
         "rosenbrock" => Integrator::Rosenbrock {
-            step: args.step.unwrap_or(1e-3),
+            step: step.unwrap_or(1e-3),
         },
         other => {
             return Err(CliError::argument(
@@ -244,20 +287,43 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
             ));
         }
     };
-    if let Some(dt) = args.sample {
-        options.sample_interval = dt;
+    if let Some(text) = &args.sample {
+        options.sample_interval = time_arg("--sample", text)?;
     }
-    if let Some(deg) = args.gain_step {
-        options.gain_step = deg.to_radians();
+    if let Some(text) = &args.gain_step {
+        options.gain_step =
+            quantity::positive("--gain-step", text, Dimension::ANGLE, Bare::DEGREES)?;
     }
-    let duration = args.duration.unwrap_or_else(|| kind.default_duration());
+    let duration = match &args.duration {
+        Some(text) => time_arg("--duration", text)?,
+        None => kind.default_duration(),
+    };
     let system = &model.suspension;
+    size_check(args, &options, duration, system.array().len())?;
     let scenario = kind.scenario(duration, system.core().mass(), system.gravity());
-    let sim = Simulator::new(system, &options)?;
+    let design_error = |e: ambkit_levitation::LevitationError| match (&e, options.control) {
+        // A discrete LQR that cannot be designed at the chosen sample time is a bad
+        // --sample-time (exit code 2), not a failed analysis.
+        (
+            ambkit_levitation::LevitationError::Linear { context, .. },
+            ControlMode::DigitalLqr { sample_time, .. },
+        ) if context.contains("Riccati") => CliError::argument(
+            format!(
+                "--sample-time {}: the digital LQR cannot be designed at a {} s sample time ({e})",
+                args.sample_time
+                    .as_deref()
+                    .map_or_else(|| "(default)".to_string(), |t| format!("{t:?}")),
+                fmt(sample_time)
+            ),
+            "the suspension's unstable poles are too fast for this sample time: shorten --sample-time (the default is 1 ms)",
+        ),
+        _ => CliError::Levitation(e),
+    };
+    let sim = Simulator::new(system, &options).map_err(design_error)?;
     let bar = progress_bar(args.common.quiet || args.common.json);
     let result = sim.run(&scenario, &mut |f| bar.set_position((1000.0 * f) as u64));
     bar.finish_and_clear();
-    let result = result?;
+    let result = result.map_err(design_error)?;
     let name = model.display_name();
     if let Some(path) = &args.csv {
         write_file(path, render::trajectory_csv(&result)?.as_bytes())?;

@@ -50,6 +50,22 @@ pub fn run(args: &C2dArgs) -> Result<(), CliError> {
         .as_deref()
         .map(|p| super::quantity_arg("--prewarp", p, Dimension::FREQUENCY))
         .transpose()?;
+    if let (Some(f), Some(text)) = (prewarp_hz, args.prewarp.as_deref()) {
+        // The Tustin prewarp needs 0 < w < pi / ts: below the Nyquist frequency
+        // 1 / (2 ts). Said in the unit the frequency was typed in.
+        let nyquist = 0.5 / ts;
+        if f >= nyquist {
+            let (limit, unit) = crate::quantity::frequency_in_unit_of(text, nyquist);
+            return Err(CliError::argument(
+                format!(
+                    "--prewarp {text:?} is not below the Nyquist frequency {} {unit} of --ts {:?}",
+                    ambkit_report::NumberFormat::significant(6).format(limit),
+                    args.ts
+                ),
+                "prewarp below the Nyquist frequency 1 / (2 ts), or shorten --ts",
+            ));
+        }
+    }
     let prewarp = prewarp_hz.map(|f| 2.0 * std::f64::consts::PI * f);
     let model = super::load(&args.file)?;
     if let Timebase::Discrete { sample_time } = model.timebase() {
@@ -84,7 +100,18 @@ pub fn run(args: &C2dArgs) -> Result<(), CliError> {
         }
     };
     let sys = model.to_state_space()?;
-    let disc = discretize(&sys, ts, method)?;
+    // The model is valid and the method known: a failure here comes from --ts (a
+    // pole at 2 / ts makes the Tustin map singular; an absurd --ts overflows).
+    let ts_error = |e: ambkit_lti::LtiError| match e {
+        ambkit_lti::LtiError::Singular { .. }
+        | ambkit_lti::LtiError::OutOfRange { .. }
+        | ambkit_lti::LtiError::NonFinite { .. } => CliError::argument(
+            format!("--ts {:?}: {e}", args.ts),
+            "choose another sample time (a model pole at 2 / ts makes the Tustin map singular)",
+        ),
+        other => CliError::Analysis(other),
+    };
+    let disc = discretize(&sys, ts, method).map_err(ts_error)?;
     // The difference equation of spec 7.18 exists for transfer-function models
     // under the Tustin map.
     let polys = match (&model.system, args.method) {
@@ -92,7 +119,7 @@ pub fn run(args: &C2dArgs) -> Result<(), CliError> {
             LtiSystem::TransferFunction(tf),
             C2dMethod::Tustin | C2dMethod::TustinDelayed | C2dMethod::Bilinear,
         ) => {
-            let p = tustin_polynomials(tf, ts, prewarp)?;
+            let p = tustin_polynomials(tf, ts, prewarp).map_err(ts_error)?;
             let r = p.delayed_causal()?;
             Some((p, r))
         }

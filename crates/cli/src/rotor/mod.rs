@@ -10,11 +10,12 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use ambkit_model::units::{Dimension, parse_quantity};
-use ambkit_model::{RotorModel, load_rotor_model, parse_range};
+use ambkit_model::{RotorModel, load_rotor_model};
 use clap::{Args, Subcommand};
 
 use crate::args::CommonArgs;
 use crate::error::CliError;
+use crate::quantity::Bare;
 
 /// `ambkit rotor <verb>`.
 #[derive(Debug, Subcommand)]
@@ -127,67 +128,39 @@ pub fn speed_arg(flag: &str, text: &str) -> Result<f64, CliError> {
     }
 }
 
-/// The unit part of a quantity text (`"20000rpm"` -> `"rpm"`), if it has a number first.
-fn unit_of(text: &str) -> Option<&str> {
-    let t = text.trim();
-    (1..=t.len())
-        .rev()
-        .filter(|&i| t.is_char_boundary(i))
-        .find(|&i| t[..i].trim().parse::<f64>().is_ok())
-        .map(|i| t[i..].trim())
-        .filter(|u| !u.is_empty())
-}
-
 /// A range argument `"a..b"` or `"a..b:n"` of dimension `dim`: the ends (SI) and the
 /// point count (`points` when not given). A bare end takes the other end's unit, or
-/// `bare_unit` when neither has one (so "0..20000rpm" and "0..20000" are both rpm
-/// for a speed). The ends are read by [`ambkit_model::parse_range`].
+/// `bare` when neither has one (so "0..20000rpm" and "0..20000" are both rpm for a
+/// speed); see [`crate::quantity::range_ends`].
 pub fn range_arg(
     flag: &str,
     text: &str,
     dim: Dimension,
-    bare_unit: &str,
+    bare: Bare,
     points: usize,
 ) -> Result<(f64, f64, usize), CliError> {
-    let help = format!(
-        "write {flag} \"a..b\" or \"a..b:n\" (n points), e.g. {flag} \"0..20000rpm:41\"; bare numbers are {bare_unit}"
-    );
     let (body, count) = match text.rsplit_once(':') {
         Some((b, n)) => match n.trim().parse::<usize>() {
             Ok(n) if n >= 2 => (b, n),
             _ => {
                 return Err(CliError::argument(
                     format!("{flag} {text:?}: the point count {n:?} must be a whole number >= 2"),
-                    help,
+                    format!(
+                        "write {flag} \"a..b\" or \"a..b:n\" (n points), e.g. {flag} \"0..20000rpm:41\"; bare numbers are {}",
+                        bare.unit
+                    ),
                 ));
             }
         },
         None => (text, points),
     };
-    let Some((lo, hi)) = body.split_once("..") else {
-        return Err(CliError::argument(
-            format!("{flag} {text:?} needs two ends separated by `..`"),
-            help,
-        ));
-    };
-    let unit = unit_of(hi).or_else(|| unit_of(lo)).unwrap_or(bare_unit);
-    let with_unit = |end: &str| {
-        if end.trim().parse::<f64>().is_ok() {
-            format!("{} {unit}", end.trim())
-        } else {
-            end.trim().to_string()
-        }
-    };
-    let joined = format!("{}..{}", with_unit(lo), with_unit(hi));
-    let (a, b) = parse_range(&joined, dim)
-        .map_err(|e| CliError::argument(format!("{flag} {text:?}: {e}"), help.clone()))?;
-    if !(a.is_finite() && b.is_finite()) || b <= a {
-        return Err(CliError::argument(
-            format!("{flag} {text:?}: the range is empty (the end must exceed the start)"),
-            help,
-        ));
-    }
+    let (a, b) = crate::quantity::range_ends(flag, body, dim, bare)?;
     Ok((a, b, count))
+}
+
+/// Degrees of freedom of the finite-element rotor (4 per node), for the size policy.
+pub fn dofs(model: &RotorModel) -> usize {
+    model.rotor.node_count() * ambkit_rotor::element::DOFS_PER_NODE
 }
 
 /// `n` equally spaced values from `a` to `b`.
@@ -208,24 +181,26 @@ pub fn summary(model: &RotorModel) -> String {
     let length = r.node_positions().last().copied().unwrap_or(0.0);
     let plant = match model.modes {
         Some(m) => format!(
-            "plant truncated to {m} modes per plane with {} % modal damping",
+            "plant truncated to {} per plane with {} % modal damping",
+            ambkit_report::count(m, "mode"),
             fmt(100.0 * model.modal_damping)
         ),
         None => "full finite-element plant".to_string(),
     };
+    use ambkit_report::count;
     format!(
-        "{}: {} shaft elements, {} nodes, length {} m, mass {} kg, {} disks, {} supports, {} constraints; {} sensors, {} actuators, {} axis controllers; {plant}.",
+        "{}: {}, {}, length {} m, mass {} kg, {}, {}, {}; {}, {}, {}; {plant}.",
         model.display_name(),
-        r.shaft().len(),
-        r.node_count(),
+        count(r.shaft().len(), "shaft element"),
+        count(r.node_count(), "node"),
         fmt(length),
         fmt(r.total_mass()),
-        r.disks().len(),
-        r.supports().len(),
-        r.constraints().len(),
-        model.sensors.len(),
-        model.actuators.len(),
-        model.controllers.len(),
+        count(r.disks().len(), "disk"),
+        count(r.supports().len(), "support"),
+        count(r.constraints().len(), "constraint"),
+        count(model.sensors.len(), "sensor"),
+        count(model.actuators.len(), "actuator"),
+        count(model.controllers.len(), "axis controller"),
     )
 }
 
@@ -326,7 +301,7 @@ mod tests {
             "--speeds",
             "0..20000rpm",
             Dimension::ANGULAR_VELOCITY,
-            "rpm",
+            Bare::RPM,
             41,
         )
         .unwrap();
@@ -336,20 +311,32 @@ mod tests {
             "--speeds",
             "1000..2000:5",
             Dimension::ANGULAR_VELOCITY,
-            "rpm",
+            Bare::RPM,
             41,
         )
         .unwrap();
         assert!((a - 1000.0 * rpm).abs() < 1e-9 && (b - 2000.0 * rpm).abs() < 1e-9 && n == 5);
-        let (a, b, _) =
-            range_arg("--pole", "1 kHz..100 kHz", Dimension::FREQUENCY, "Hz", 41).unwrap();
+        let (a, b, _) = range_arg(
+            "--pole",
+            "1 kHz..100 kHz",
+            Dimension::FREQUENCY,
+            Bare::si("Hz"),
+            41,
+        )
+        .unwrap();
         assert_eq!((a, b), (1e3, 1e5));
-        let (a, b, _) =
-            range_arg("--stiffness", "1e5..1e9", Dimension::STIFFNESS, "N/m", 41).unwrap();
+        let (a, b, _) = range_arg(
+            "--stiffness",
+            "1e5..1e9",
+            Dimension::STIFFNESS,
+            Bare::si("N/m"),
+            41,
+        )
+        .unwrap();
         assert_eq!((a, b), (1e5, 1e9));
         for bad in ["5000..100", "0..10:1", "0..10:x", "10", "0..5 mm"] {
             assert!(
-                range_arg("--speeds", bad, Dimension::ANGULAR_VELOCITY, "rpm", 41).is_err(),
+                range_arg("--speeds", bad, Dimension::ANGULAR_VELOCITY, Bare::RPM, 41).is_err(),
                 "{bad}"
             );
         }
