@@ -4,18 +4,42 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use crate::output::NamedFile;
+
+/// The references that section and equation numbers in ambkit's help and output cite.
+pub const REFERENCES: &str = "References: \"spec\" sections, tables and figures (spec 7.22, \
+spec Table 2.3) are those of E. Maslen, Magnetic Bearings, University of Virginia, 2000; \
+equations of the lgmss commands (eq. 54) are those of N. J. Groom, Simplified Analytical Model \
+of a Six-Degree-of-Freedom Large-Gap Magnetic Suspension System, NASA TM-112868, 1997.";
+
+/// The size caps, for `--help`.
+pub const LIMITS_HELP: &str = "Size limits: every command estimates the memory and work its \
+options ask for before it starts and refuses more than 4 GiB of memory (--max-memory SIZE \
+raises it), 10 million design-search candidates, 100 million simulation steps or 1e13 \
+floating-point operations of a sweep (--no-limits lifts every cap). Input files are read up \
+to 256 MiB.";
+
 /// ambkit: engineering toolkit for active magnetic bearings and large-gap magnetic suspension.
 #[derive(Debug, Parser)]
 #[command(
     name = "ambkit",
     version,
     about = "ambkit: engineering toolkit for active magnetic bearings and large-gap magnetic suspension",
+    after_help = format!("{REFERENCES}\n\n{LIMITS_HELP}"),
     propagate_version = true
 )]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+    /// Memory cap of any command's results, e.g. "8 GiB" or "500 MB" (default 4 GiB):
+    /// a command whose options would need more is refused before it starts.
+    #[arg(long, global = true, value_name = "SIZE")]
+    pub max_memory: Option<String>,
+    /// Lift every size cap (memory, design-search candidates, simulation steps, sweep
+    /// work): the command runs whatever it costs.
+    #[arg(long, global = true)]
+    pub no_limits: bool,
 }
 
 /// Top-level domains.
@@ -97,7 +121,7 @@ pub struct ActuatorCapacityArgs {
     /// point); limiting: every coil current free (spec 2.12.1).
     #[arg(long, value_enum, default_value_t = CapacityModeArg::Limiting)]
     pub mode: CapacityModeArg,
-    /// Saturation flux density B_sat.
+    /// Saturation flux density B_sat: tesla, or with a unit ("1200 mT").
     #[arg(long, default_value = "1.2 T")]
     pub saturation: String,
     /// Write the polar capacity plot (SVG, like spec fig 2.13) to this file.
@@ -166,10 +190,11 @@ pub struct ActuatorAnalyzeArgs {
 pub struct ForceMapArgs {
     /// Actuator model file (TOML) with an `[actuator]` table.
     pub file: PathBuf,
-    /// Range of rotor x positions, e.g. "-0.3 mm..0.3 mm".
+    /// Range of rotor x positions, e.g. "-0.3..0.3 mm" (a bare end takes the other
+    /// end's unit; bare numbers are metres).
     #[arg(long, allow_hyphen_values = true)]
     pub x: String,
-    /// Range of rotor y positions, e.g. "-0.3 mm..0.3 mm".
+    /// Range of rotor y positions, e.g. "-0.2..0.2 mm".
     #[arg(long, allow_hyphen_values = true)]
     pub y: String,
     /// Grid points per axis.
@@ -420,9 +445,9 @@ pub struct LgmssSimulateArgs {
     /// torque) or yaw360 (a smooth 360-degree turn of the commanded yaw).
     #[arg(long)]
     pub scenario: String,
-    /// Simulated time in seconds (default 1 s, 10 s for yaw360).
-    #[arg(long, allow_hyphen_values = true)]
-    pub duration: Option<f64>,
+    /// Simulated time: seconds, or with a unit ("500 ms"); default 1 s, 10 s for yaw360.
+    #[arg(long)]
+    pub duration: Option<String>,
     /// Force model: expansion (second-order field expansion at the actual pose) or
     /// volume (the exact volume integral over the core, evaluated as the
     /// magnetization's surface charges; about fifty times slower).
@@ -450,15 +475,17 @@ pub struct LgmssSimulateArgs {
     /// LQR designs). Implies --controller continuous.
     #[arg(long)]
     pub integrator: Option<String>,
-    /// Step in seconds for rk4 (default 1e-5) and rosenbrock (default 1e-3).
+    /// Step of rk4 (default 1e-5 s) and rosenbrock (default 1e-3 s): seconds, or with a
+    /// unit ("10 us").
     #[arg(long)]
-    pub step: Option<f64>,
-    /// Output sample interval in seconds (default 0.001).
+    pub step: Option<String>,
+    /// Output sample interval: seconds, or with a unit ("1 ms"); default 1 ms.
     #[arg(long)]
-    pub sample: Option<f64>,
-    /// Yaw step of the cached LQR gain table in degrees (default 2).
+    pub sample: Option<String>,
+    /// Yaw step of the cached LQR gain table: degrees, or with a unit ("0.05 rad");
+    /// default 2 deg.
     #[arg(long)]
-    pub gain_step: Option<f64>,
+    pub gain_step: Option<String>,
     /// Write the time series (CSV with a header row) to this file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -478,8 +505,8 @@ pub struct FieldArgs {
     /// CSV file of points: columns x, y, z in metres (an optional header row).
     #[arg(long)]
     pub points: PathBuf,
-    /// Coil currents, one per coil in A, comma separated (default: the equilibrium
-    /// currents I_o at yaw 0).
+    /// Coil currents, one per coil, comma separated: A, or with a unit ("1.5 A, -300 mA,
+    /// ..."); default: the equilibrium currents I_o at yaw 0.
     #[arg(long, allow_hyphen_values = true)]
     pub currents: Option<String>,
     /// Also compute the gradient `[dB]` and the second-order gradients B_(ij)k.
@@ -488,4 +515,72 @@ pub struct FieldArgs {
     /// Shared options.
     #[command(flatten)]
     pub common: CommonArgs,
+}
+
+/// The files a command reads (its model file, a points file) and writes (plots, CSV,
+/// the report), for [`crate::output::check_files`].
+pub fn files(command: &Command) -> (Vec<NamedFile>, Vec<NamedFile>) {
+    use crate::design::DesignCommand;
+    use crate::rotor::RotorCommand;
+    use crate::system::SystemCommand;
+    let file = |p: &PathBuf| vec![NamedFile::new("FILE", p)];
+    let plot = |p: &Option<PathBuf>| {
+        p.iter()
+            .map(|p| NamedFile::new("--plot", p))
+            .collect::<Vec<_>>()
+    };
+    match command {
+        Command::Lti { command } => match command {
+            LtiCommand::Eig(a) => (file(&a.file), plot(&a.plot)),
+            LtiCommand::C2d(a) => (file(&a.file), vec![]),
+            LtiCommand::Bode(a) => (file(&a.file), plot(&a.plot)),
+            LtiCommand::Margins(a) => (file(&a.file), vec![]),
+            LtiCommand::Step(a) => (file(&a.file), plot(&a.plot)),
+        },
+        Command::Actuator { command } => match command {
+            ActuatorCommand::Analyze(a) => (file(&a.file), vec![]),
+            ActuatorCommand::ForceMap(a) => (file(&a.file), plot(&a.plot)),
+            ActuatorCommand::Capacity(a) => (file(&a.file), plot(&a.plot)),
+        },
+        Command::Capacity { .. } => (vec![], vec![]),
+        Command::Design { command } => match command {
+            DesignCommand::Size(a) => (file(&a.file), vec![]),
+            DesignCommand::Search(a) => (file(&a.file), plot(&a.plot)),
+        },
+        Command::Report(a) => (
+            a.file.iter().map(|p| NamedFile::new("FILE", p)).collect(),
+            vec![NamedFile::new("--out", a.out.join("index.html"))],
+        ),
+        Command::Lgmss { command } => match command {
+            LgmssCommand::Model(a) => (file(&a.file), vec![]),
+            LgmssCommand::Yaw(a) => (file(&a.file), plot(&a.plot)),
+            LgmssCommand::Control(a) => (file(&a.file), vec![]),
+            LgmssCommand::Simulate(a) => {
+                let mut out: Vec<NamedFile> =
+                    a.csv.iter().map(|p| NamedFile::new("--csv", p)).collect();
+                out.extend(plot(&a.plot));
+                (file(&a.file), out)
+            }
+        },
+        Command::Field(a) => (
+            vec![
+                NamedFile::new("FILE", &a.file),
+                NamedFile::new("--points", &a.points),
+            ],
+            vec![],
+        ),
+        Command::Rotor { command } => match command {
+            RotorCommand::Modes(a) => (file(&a.file), plot(&a.plot)),
+            RotorCommand::Csmap(a) => (file(&a.file), plot(&a.plot)),
+            RotorCommand::Campbell(a) => (file(&a.file), plot(&a.plot)),
+        },
+        Command::System { command } => match command {
+            SystemCommand::Stability(a) => (file(&a.file), vec![]),
+            SystemCommand::Bode(a) => (file(&a.file), plot(&a.plot)),
+            SystemCommand::PolesZeros(a) => (file(&a.file), vec![]),
+            SystemCommand::Sensitivity(a) => (file(&a.file), plot(&a.plot)),
+            SystemCommand::Unbalance(a) => (file(&a.file), plot(&a.plot)),
+            SystemCommand::BandwidthSweep(a) => (file(&a.file), plot(&a.plot)),
+        },
+    }
 }

@@ -106,3 +106,114 @@ impl CliError {
         }
     }
 }
+
+/// A [`CliError`] as rendered on stderr: the error with its cause chain cut down to
+/// the links that add something. Many errors here quote their cause in their own
+/// message ("analysis failed: X is singular"), and miette would then print the cause
+/// again below it; a link whose text is already in the message above it is dropped.
+#[derive(Debug)]
+pub struct Rendered {
+    error: CliError,
+    chain: Option<Box<Link>>,
+}
+
+/// One distinct link of a cause chain.
+#[derive(Debug)]
+struct Link {
+    message: String,
+    next: Option<Box<Link>>,
+}
+
+impl std::fmt::Display for Link {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Link {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.next
+            .as_deref()
+            .map(|l| l as &(dyn std::error::Error + 'static))
+    }
+}
+
+impl Rendered {
+    /// Wraps `error`, keeping the links of its cause chain whose text is new.
+    pub fn new(error: CliError) -> Self {
+        let mut shown = vec![error.to_string()];
+        let mut kept = Vec::new();
+        let mut cause = std::error::Error::source(&error);
+        while let Some(c) = cause {
+            let text = c.to_string();
+            if !text.is_empty() && !shown.iter().any(|s| s.contains(&text)) {
+                kept.push(text.clone());
+            }
+            shown.push(text);
+            cause = c.source();
+        }
+        let chain = kept
+            .into_iter()
+            .rev()
+            .fold(None, |next, message| Some(Box::new(Link { message, next })));
+        Self { error, chain }
+    }
+}
+
+impl std::fmt::Display for Rendered {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(&self.error, f)
+    }
+}
+
+impl std::error::Error for Rendered {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.chain
+            .as_deref()
+            .map(|l| l as &(dyn std::error::Error + 'static))
+    }
+}
+
+impl miette::Diagnostic for Rendered {
+    fn code<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
+        self.error.code()
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        self.error.severity()
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
+        self.error.help()
+    }
+    fn url<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
+        self.error.url()
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        self.error.source_code()
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        self.error.labels()
+    }
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
+        self.error.related()
+    }
+    fn diagnostic_source(&self) -> Option<&dyn miette::Diagnostic> {
+        self.error.diagnostic_source()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// "analysis failed: X" is not followed by X again.
+    #[test]
+    fn a_cause_quoted_in_the_message_is_not_repeated() {
+        let e = CliError::Analysis(ambkit_lti::LtiError::Invalid(
+            "the matrix is singular".into(),
+        ));
+        let r = Rendered::new(e);
+        assert!(std::error::Error::source(&r).is_none());
+        let text = format!("{:?}", miette::Report::new(r));
+        assert_eq!(text.matches("the matrix is singular").count(), 1, "{text}");
+    }
+}

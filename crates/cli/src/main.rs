@@ -9,15 +9,17 @@ mod design;
 mod error;
 mod field;
 mod lgmss;
+mod limits;
 mod lti;
 mod output;
+mod quantity;
 mod report;
 mod rotor;
 mod system;
 
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{CommandFactory, FromArgMatches};
 
 use crate::args::LgmssCommand;
 use crate::args::{ActuatorCommand, CapacityCommand, Cli, Command, LtiCommand};
@@ -27,24 +29,52 @@ fn main() -> ExitCode {
     // The sequential faer kernels are faster than its 2-thread default on the small
     // shared machines ambkit runs on (measured; see the lti benches).
     faer::set_global_parallelism(faer::Par::Seq);
-    let cli = match Cli::try_parse() {
+    let cli = match parse() {
         Ok(cli) => cli,
         Err(err) => {
             let code = if err.use_stderr() { 2 } else { 0 };
-            // Printing clap's own message can only fail on a closed stream.
-            let _ = err.print();
-            return ExitCode::from(code);
+            return match err.print() {
+                // Help or version text that cannot be written (`--help > /dev/full`).
+                Err(e) if code == 0 && e.kind() != std::io::ErrorKind::BrokenPipe => {
+                    eprintln!("cannot write <stdout>: {e}");
+                    ExitCode::from(1)
+                }
+                _ => ExitCode::from(code),
+            };
         }
     };
-    match run(&cli) {
+    let result = limits::configure(cli.max_memory.as_deref(), cli.no_limits).and_then(|()| {
+        let (inputs, outputs) = args::files(&cli.command);
+        output::check_files(&inputs, &outputs)?;
+        run(&cli)
+    });
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
         Err(err) => {
             let code = err.exit_code();
-            eprintln!("{:?}", miette::Report::new(err));
+            eprintln!("{:?}", miette::Report::new(error::Rendered::new(err)));
             ExitCode::from(code)
         }
     }
+}
+
+/// Parses the command line. Every option that takes a value accepts a negative
+/// number (`--from -1`, `--yaw -30`): the value is then checked by the command, which
+/// says what range is valid, instead of clap's advice to write `-- -1`.
+fn parse() -> Result<Cli, clap::Error> {
+    fn allow_negative(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if a.get_action().takes_values() && !a.is_positional() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(allow_negative)
+    }
+    let mut matches = allow_negative(Cli::command()).try_get_matches()?;
+    Cli::from_arg_matches_mut(&mut matches)
 }
 
 fn run(cli: &Cli) -> Result<(), CliError> {
