@@ -484,15 +484,32 @@ fn required_positive(
     example: &str,
 ) -> Option<f64> {
     let node = required(cx, table, key, example)?;
-    positive(cx, table, key, node, dim)
+    positive_with(cx, table, key, node, dim, example)
 }
 
+/// A quantity that must be finite and > 0, with an example fitting its key.
 fn positive(
     cx: &mut Context<'_>,
     table: &Table<'_, '_>,
     key: &str,
     node: &Node<'_>,
     dim: Dimension,
+) -> Option<f64> {
+    let example = match key {
+        "mu_r" => "1000",
+        "recoil_permeability" => "1.05",
+        _ => dim.examples().first().copied().unwrap_or("1"),
+    };
+    positive_with(cx, table, key, node, dim, example)
+}
+
+fn positive_with(
+    cx: &mut Context<'_>,
+    table: &Table<'_, '_>,
+    key: &str,
+    node: &Node<'_>,
+    dim: Dimension,
+    example: &str,
 ) -> Option<f64> {
     let path = table.key_path(key);
     let v = cx.quantity(node, &path, dim)?;
@@ -502,14 +519,14 @@ fn positive(
         cx.push(
             Issue::new(
                 IssueKind::OutOfRange,
-                format!("`{path}` is {v} {}, but it must be positive", dim.si_unit()),
+                format!(
+                    "`{path}` is {}, but it must be positive",
+                    crate::units::with_unit(v, dim)
+                ),
             )
             .at(node.span(), "not positive")
             .key(path)
-            .help(format!(
-                "give a positive value, e.g. {}",
-                dim.examples().first().copied().unwrap_or("1")
-            )),
+            .help(format!("give a positive value, e.g. {key} = {example}")),
         );
         None
     }
@@ -528,7 +545,51 @@ fn actuator_type<'i>(cx: &mut Context<'_>, node: &Node<'i>) -> Option<String> {
         return Some("network".into());
     };
     let Some(t) = raw.get("type") else {
-        return Some("network".into());
+        // No type: the general network form, unless the keys are a builder's. Then
+        // the one mistake is the missing `type`; reading the keys as a network would
+        // report each of them (and the missing nodes) instead.
+        let keys: Vec<String> = raw.iter().map(|(k, _)| k.get_ref().to_string()).collect();
+        let foreign = keys.iter().any(|k| {
+            !NETWORK_KEYS.contains(&k.as_str()) && !ACTUATOR_COMMON_KEYS.contains(&k.as_str())
+        });
+        if !foreign {
+            return Some("network".into());
+        }
+        let fits: Vec<&str> = ACTUATOR_TYPES
+            .iter()
+            .copied()
+            .filter(|&ty| {
+                ty != "network"
+                    && keys.iter().all(|k| {
+                        builder_keys(ty).contains(&k.as_str())
+                            || ACTUATOR_COMMON_KEYS.contains(&k.as_str())
+                    })
+            })
+            .collect();
+        let suggestion = match fits.as_slice() {
+            [one] => format!("add type = {one:?} (the keys given are its keys); "),
+            [] => String::new(),
+            many => format!(
+                "the keys given fit type = {}; ",
+                many.iter()
+                    .map(|t| format!("{t:?}"))
+                    .collect::<Vec<_>>()
+                    .join(" or ")
+            ),
+        };
+        cx.push(
+            Issue::new(
+                IssueKind::MissingKey,
+                "[actuator] has no `type`, but its keys are not those of a magnetic network (type = \"network\")",
+            )
+            .at(node.span(), "no type")
+            .key("actuator.type")
+            .help(format!(
+                "{suggestion}valid types: {}",
+                ACTUATOR_TYPES.join(", ")
+            )),
+        );
+        return None;
     };
     let kind = cx.string(t, "actuator.type")?;
     if ACTUATOR_TYPES.contains(&kind.as_str()) {
@@ -548,7 +609,8 @@ fn actuator_type<'i>(cx: &mut Context<'_>, node: &Node<'i>) -> Option<String> {
 }
 
 fn read_actuator(cx: &mut Context<'_>, top: &Table<'_, '_>, node: &Node<'_>) -> Option<Built> {
-    let kind = actuator_type(cx, node);
+    // Without a known type the keys cannot be checked: stop at the type's error.
+    let kind = Some(actuator_type(cx, node)?);
     let allowed: Vec<&str> = ACTUATOR_COMMON_KEYS
         .iter()
         .chain(builder_keys(kind.as_deref().unwrap_or("")).iter())
@@ -1339,7 +1401,7 @@ fn pole_angles(cx: &mut Context<'_>, table: &Table<'_, '_>, min: usize) -> Optio
                     p,
                     path.clone(),
                     format!(
-                        "`{path}` is {v}, but the stator needs a whole number of poles >= {min}"
+                        "`{path}` is {v}, but the stator needs a whole number of poles from {min} to 1000"
                     ),
                     "e.g. poles = 8",
                 ));
@@ -1922,6 +1984,21 @@ fn read_operating_point(
             n,
             Dimension::MAGNETIC_FLUX_DENSITY,
         )?;
+        if target > MAX_BIAS_FLUX_DENSITY {
+            cx.push(
+                Issue::new(
+                    IssueKind::OutOfRange,
+                    format!(
+                        "`{path}` is {} T, beyond the {MAX_BIAS_FLUX_DENSITY} T that any magnetic bearing can carry",
+                        if target < 1e6 { format!("{target}") } else { format!("{target:e}") }
+                    ),
+                )
+                .at(n.span(), "out of range")
+                .key(path)
+                .help("iron saturates near 1.2-2.4 T; give e.g. bias_flux_density = \"0.6 T\""),
+            );
+            return None;
+        }
         let Some(k) = selection.bias else {
             cx.push(
                 Issue::new(IssueKind::MissingKey, format!("`{path}` needs a bias control: name it in [selection] bias"))
@@ -1961,6 +2038,10 @@ fn read_operating_point(
     Some(OperatingPoint { pose, control })
 }
 
+/// The largest `bias_flux_density` accepted, T: far above the saturation of any iron
+/// (about 2.4 T), so that only overflowing values (`"1e200 T"`) are refused.
+const MAX_BIAS_FLUX_DENSITY: f64 = 100.0;
+
 /// The bias current that makes the largest gap flux density at the centred pose,
 /// with every other control at zero, equal to `target` (T).
 ///
@@ -1983,8 +2064,11 @@ fn bias_for_flux_density(
             .iter()
             .fold(0.0_f64, |m, &(_, b)| m.max(b.abs())))
     };
-    let (mut i0, mut f0) = (0.0, peak(0.0)? - target);
-    let unit = peak(1.0)? - target - f0;
+    let at_zero = peak(0.0)?;
+    let (mut i0, mut f0) = (0.0, at_zero - target);
+    // The response to 1 A of bias, taken before `target` enters, so that a large
+    // target cannot cancel it away.
+    let unit = peak(1.0)? - at_zero;
     if !(unit.is_finite() && unit > 0.0) {
         return Err(MagneticsError::Topology(format!(
             "the bias control (column {}) drives no flux through any air gap",

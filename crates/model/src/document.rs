@@ -145,6 +145,9 @@ impl<'s> Context<'s> {
                     };
                     let short = key.rsplit('.').next().unwrap_or(key);
                     let help = match dim.examples().first() {
+                        Some(ex) if dim == Dimension::DIMENSIONLESS => {
+                            format!("write e.g. {short} = {ex}: a plain number, or a percentage")
+                        }
                         None => format!(
                             "`{short}` takes {}; a bare number is read in {}",
                             dim.describe(),

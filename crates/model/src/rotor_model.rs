@@ -435,7 +435,8 @@ fn read_system(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<SystemOption
             }
             None => ok = false,
         }
-        if out.modes.is_none()
+        // Only when `modes` is absent: a bad `modes` has its own error already.
+        if t.get("modes").is_none()
             && let Some(span) = t.key_span("modal_damping")
         {
             cx.push(
@@ -693,7 +694,8 @@ fn read_segment(
             let length = cx.quantity(n, &seg.key_path("length"), Dimension::LENGTH);
             match (length, count) {
                 (Some(l), Some(c)) if l > 0.0 => Some(vec![l / c as f64; c]),
-                (Some(_), _) => {
+                // A bad element count is its own (root) error: no length error after it.
+                (Some(l), _) if !(l > 0.0) => {
                     cx.push(zero_length(
                         n,
                         &seg.key_path("length"),

@@ -218,6 +218,22 @@ impl Dimension {
     }
 }
 
+/// A value with its SI unit for messages: `"-1 m"`, `"0.5 T"`, and a dimensionless
+/// value bare (`"0"`, not `"0 1"`).
+///
+/// ```
+/// use ambkit_model::units::{with_unit, Dimension};
+/// assert_eq!(with_unit(0.0, Dimension::DIMENSIONLESS), "0");
+/// assert_eq!(with_unit(-1.0, Dimension::LENGTH), "-1 m");
+/// ```
+pub fn with_unit(value: f64, dim: Dimension) -> String {
+    if dim == Dimension::DIMENSIONLESS {
+        format!("{value}")
+    } else {
+        format!("{value} {}", dim.si_unit())
+    }
+}
+
 impl fmt::Display for Dimension {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match named(*self) {
