@@ -14,21 +14,14 @@ use crate::table::{Cell, Column, Table};
 
 /// Entries smaller than this fraction of a row's largest magnitude print as 0
 /// (round-off of exact zeros). JSON output keeps them.
-pub const DISPLAY_ZERO: f64 = 1e-12;
+pub const DISPLAY_ZERO: f64 = crate::number::ROUND_OFF;
 
 fn clean(v: f64, scale: f64) -> f64 {
-    if v.abs() <= DISPLAY_ZERO * scale {
-        0.0
-    } else {
-        v
-    }
+    crate::number::round_off(v, scale, DISPLAY_ZERO)
 }
 
 fn scale_of<'a>(values: impl IntoIterator<Item = &'a f64>) -> f64 {
-    values
-        .into_iter()
-        .filter(|v| v.is_finite())
-        .fold(0.0, |m, v| m.max(v.abs()))
+    crate::number::scale_of(values.into_iter().copied())
 }
 
 /// A matrix given by rows, with named rows and columns; each row is cleaned of
@@ -164,10 +157,14 @@ pub fn open_loop_table(analysis: &OpenLoopAnalysis) -> Result<Table> {
     ])
     .title("Open-loop eigenvalues")
     .number_format(NumberFormat::significant(6));
+    // Parts below EIGEN_ROUND_OFF of the largest eigenvalue are the solver's
+    // round-off (e.g. +-4.6e-7 next to 1e2): shown as 0.
+    let scale = crate::number::scale_of(analysis.modes.iter().map(|m| m.re.hypot(m.im)));
+    let tidy = |v: f64| crate::number::round_off(v, scale, crate::number::EIGEN_ROUND_OFF);
     for m in &analysis.modes {
         table.push_row([
-            Cell::from(m.re),
-            Cell::from(m.im),
+            Cell::from(tidy(m.re)),
+            Cell::from(tidy(m.im)),
             Cell::from(m.axis.as_str()),
             Cell::from(if m.unstable { "no" } else { "yes" }),
         ])?;
@@ -201,8 +198,10 @@ pub fn closed_loop_table(design: &LqrDesign) -> Result<Table> {
     ])
     .title("Closed-loop eigenvalues (LQR)")
     .number_format(NumberFormat::significant(6));
+    let scale = crate::number::scale_of(design.closed_loop.iter().map(|&(re, im)| re.hypot(im)));
+    let tidy = |v: f64| crate::number::round_off(v, scale, crate::number::EIGEN_ROUND_OFF);
     for &(re, im) in &design.closed_loop {
-        table.push_row([Cell::from(re), Cell::from(im)])?;
+        table.push_row([Cell::from(tidy(re)), Cell::from(tidy(im))])?;
     }
     Ok(table)
 }

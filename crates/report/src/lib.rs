@@ -26,12 +26,14 @@
 //!   violations, Campbell diagrams, sensitivity peaks with the ISO 14839-3 zone).
 //! * [`simulation`]: renderings of the nonlinear LGMSS simulation (summary
 //!   table, time-series CSV, position/attitude/current figure).
-//! * [`write_atomic`]: write a file via a temporary file and a rename.
+//! * [`write_atomic`]: write a file via a temporary file and a rename;
+//!   [`write_output`]: the same for regular files, straight through for devices
+//!   and pipes.
 //! * [`ReportError`]: everything above can fail with it.
 //!
 //! This crate must not depend on the model reader (`ambkit-model`), the CLI,
 //! or any crate that computes physics beyond result types. It never prints
-//! and never reads files; its only file-system access is [`write_atomic`].
+//! and never reads files; its only file-system access is [`write_output`] (and [`write_atomic`]).
 //! `plotters` is used without its font (`ttf`/`font-kit`) and bitmap
 //! features, so SVG text uses the viewer's `sans-serif` font and output is
 //! identical on every machine.
@@ -76,11 +78,11 @@ pub mod simulation;
 pub mod table;
 mod text;
 
-pub use atomic::write_atomic;
+pub use atomic::{is_special, write_atomic, write_output};
 pub use csv::CsvWriter;
 pub use error::{ReportError, Result};
 pub use html::{HtmlReport, Section};
 pub use number::NumberFormat;
 pub use plot::{Axis, BodeChannel, BodePlot, Figure, Plot, ReferenceLine, Scale, Series};
 pub use table::{Cell, Column, Table};
-pub use text::escape_html;
+pub use text::{count, escape_html};

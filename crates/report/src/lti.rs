@@ -28,10 +28,23 @@ pub fn eigen_tables(table: &EigenTable) -> Result<[Table; 2]> {
         Column::new("stable"),
     ])
     .title("Real eigenvalues");
+    // Parts below EIGEN_ROUND_OFF of the largest eigenvalue magnitude are the eigen
+    // solver's round-off: shown as 0 (the JSON keeps them).
+    let scale = crate::number::scale_of(
+        table
+            .real
+            .iter()
+            .map(|m| m.exponent)
+            .chain(table.complex.iter().map(|m| m.real.hypot(m.imaginary))),
+    );
+    let tidy = |v: f64| crate::number::round_off(v, scale, crate::number::EIGEN_ROUND_OFF);
     for mode in &table.real {
+        let exponent = tidy(mode.exponent);
         real.push_row([
-            Cell::from(mode.exponent),
-            mode.time_constant.map_or(Cell::from("inf"), Cell::from),
+            Cell::from(exponent),
+            mode.time_constant
+                .filter(|_| exponent != 0.0)
+                .map_or(Cell::from("inf"), Cell::from),
             yes_no(mode.stable),
         ])?;
     }
@@ -45,12 +58,27 @@ pub fn eigen_tables(table: &EigenTable) -> Result<[Table; 2]> {
     ])
     .title("Complex eigenvalues (one per conjugate pair)");
     for mode in &table.complex {
+        let (re, im) = (tidy(mode.real), tidy(mode.imaginary));
+        // A pair whose parts are round-off has no meaningful frequency or decrement.
+        let (log_dec, hz, cpm) = match (re == 0.0, im == 0.0) {
+            (_, true) => (Cell::from("-"), Cell::from(0.0), Cell::from(0.0)),
+            (true, false) => (
+                Cell::from(0.0),
+                Cell::from(mode.frequency),
+                Cell::from(mode.cpm),
+            ),
+            _ => (
+                Cell::from(mode.log_dec),
+                Cell::from(mode.frequency),
+                Cell::from(mode.cpm),
+            ),
+        };
         complex.push_row([
-            Cell::from(mode.real),
-            Cell::from(mode.imaginary),
-            Cell::from(mode.log_dec),
-            Cell::from(mode.frequency),
-            Cell::from(mode.cpm),
+            Cell::from(re),
+            Cell::from(im),
+            log_dec,
+            hz,
+            cpm,
             yes_no(mode.stable),
         ])?;
     }

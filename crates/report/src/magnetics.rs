@@ -23,24 +23,14 @@ fn coordinate_unit(c: ForceComponent) -> &'static str {
 
 /// Entries smaller than this fraction of a table's largest magnitude are shown as 0
 /// (round-off of exact zeros, e.g. `3.6e-15` next to `192`). JSON output keeps them.
-pub const DISPLAY_ZERO: f64 = 1e-12;
+pub const DISPLAY_ZERO: f64 = crate::number::ROUND_OFF;
 
 /// `v`, or 0 when it is round-off relative to `scale`.
 fn display(v: f64, scale: f64) -> f64 {
-    if v.abs() <= DISPLAY_ZERO * scale {
-        0.0
-    } else {
-        v
-    }
+    crate::number::round_off(v, scale, DISPLAY_ZERO)
 }
 
-/// The largest finite magnitude among `values`.
-fn scale_of(values: impl IntoIterator<Item = f64>) -> f64 {
-    values
-        .into_iter()
-        .filter(|v| v.is_finite())
-        .fold(0.0, |m, v| m.max(v.abs()))
-}
+use crate::number::scale_of;
 
 /// A matrix with named rows and columns; `row_header` names the first column. Each
 /// row is cleaned of round-off relative to its own largest entry (rows may carry

@@ -131,6 +131,44 @@ impl NumberFormat {
     }
 }
 
+/// Round-off tolerance of human output: a value smaller in magnitude than this
+/// fraction of the scale of its quantity (the largest magnitude among the values it
+/// is shown with) is printed as 0, e.g. `1e-14 N` next to `192 N`. JSON and CSV
+/// output keep every value as computed.
+pub const ROUND_OFF: f64 = 1e-12;
+
+/// Relative tolerance for eigenvalues, which carry the error of the eigen solver:
+/// `n` ulps of the matrix norm for simple eigenvalues, but about the square root of
+/// the machine epsilon (1.5e-8) for a double one, such as the two zero eigenvalues
+/// of a free rigid-body mode (printed as `+-2.8e-7` next to `188`). A real or
+/// imaginary part smaller than this fraction of the largest eigenvalue magnitude is
+/// printed as 0.
+pub const EIGEN_ROUND_OFF: f64 = 1e-8;
+
+/// `value`, or 0 when it is round-off: `|value| <= relative * scale`.
+///
+/// ```
+/// use ambkit_report::number::{ROUND_OFF, round_off};
+/// assert_eq!(round_off(3.6e-15, 192.0, ROUND_OFF), 0.0);
+/// assert_eq!(round_off(0.5, 192.0, ROUND_OFF), 0.5);
+/// ```
+pub fn round_off(value: f64, scale: f64, relative: f64) -> f64 {
+    if value.is_finite() && value.abs() <= relative * scale.abs() {
+        0.0
+    } else {
+        value
+    }
+}
+
+/// The largest finite magnitude of `values` (0 when there is none): the scale for
+/// [`round_off`].
+pub fn scale_of(values: impl IntoIterator<Item = f64>) -> f64 {
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0, |m, v| m.max(v.abs()))
+}
+
 /// Formats a value with the fewest digits that parse back to the same `f64`
 /// (for CSV and other machine-read text).
 ///

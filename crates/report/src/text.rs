@@ -3,6 +3,29 @@
 
 use std::borrow::Cow;
 
+/// A count with its noun in the right number: `"1 input"`, `"2 inputs"`, `"0 axes"`.
+/// `noun` is the singular; its plural adds "s" ("es" after s, x, ch, sh; "axis"
+/// becomes "axes").
+///
+/// ```
+/// assert_eq!(ambkit_report::count(1, "constraint"), "1 constraint");
+/// assert_eq!(ambkit_report::count(3, "unstable axis"), "3 unstable axes");
+/// assert_eq!(ambkit_report::count(0, "shaft element"), "0 shaft elements");
+/// ```
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        return format!("1 {noun}");
+    }
+    let plural = if let Some(stem) = noun.strip_suffix("axis") {
+        format!("{stem}axes")
+    } else if noun.ends_with(['s', 'x']) || noun.ends_with("ch") || noun.ends_with("sh") {
+        format!("{noun}es")
+    } else {
+        format!("{noun}s")
+    };
+    format!("{n} {plural}")
+}
+
 /// Columns a string occupies in a monospace terminal (wide CJK characters
 /// count two, combining marks zero).
 pub(crate) fn display_width(text: &str) -> usize {

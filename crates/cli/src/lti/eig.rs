@@ -51,7 +51,11 @@ pub fn run(args: &EigArgs) -> Result<(), CliError> {
     if args.common.quiet {
         return Ok(());
     }
-    let mut text = format!("{}: {} states\n\n", model.display_name(), sys.states());
+    let mut text = format!(
+        "{}: {}\n\n",
+        model.display_name(),
+        ambkit_report::count(sys.states(), "state")
+    );
     text.push_str(&ambkit_report::lti::eigen_table_text(&table)?);
     print(&text)
 }

@@ -51,10 +51,10 @@ pub fn run(args: &MarginsArgs) -> Result<(), CliError> {
     if !sys.is_siso() {
         return Err(CliError::argument(
             format!(
-                "{} has {} inputs and {} outputs; margins need a SISO loop transfer function",
+                "{} has {} and {}; margins need a SISO loop transfer function",
                 args.file.display(),
-                sys.inputs(),
-                sys.outputs()
+                ambkit_report::count(sys.inputs(), "input"),
+                ambkit_report::count(sys.outputs(), "output")
             ),
             "give the loop L = plant x controller as a [transfer_function] or a one-input one-output [state_space]",
         ));
