@@ -173,6 +173,15 @@ pub(crate) fn difference_tables(
         fmt(d.stiffness_max_relative)
     ))
     .number_format(NumberFormat::significant(6));
+    use ambkit_report::number::{EIGEN_ROUND_OFF, ROUND_OFF, round_off, scale_of};
+    // The scale of the 3 x 3 block holding entry (i, k), for round-off.
+    let block = |i: usize, k: usize| {
+        scale_of(
+            (0..3)
+                .flat_map(|a| (0..3).map(move |b| (3 * (i / 3) + a, 3 * (k / 3) + b)))
+                .flat_map(|(a, b)| [je[a][b], jp[a][b]]),
+        )
+    };
     for i in 0..6 {
         for k in 0..6 {
             // Entries that are zeros of both models (to 1e-6 of the block) are left out.
@@ -184,8 +193,8 @@ pub(crate) fn difference_tables(
             stiff.push_row([
                 Cell::from(format!("d{}/d{}", ROWS[i], COLS[k])),
                 Cell::from(UNITS[i / 3][k / 3]),
-                Cell::from(je[i][k]),
-                Cell::from(jp[i][k]),
+                Cell::from(round_off(je[i][k], block(i, k), ROUND_OFF)),
+                Cell::from(round_off(jp[i][k], block(i, k), ROUND_OFF)),
                 d.stiffness_relative[i][k].map_or(Cell::from("(paper: 0)"), Cell::from),
             ])?;
         }
@@ -207,8 +216,10 @@ pub(crate) fn difference_tables(
     ])
     .title("Eigenvalues of A, exact vs paper (each sorted by descending real part)")
     .number_format(NumberFormat::significant(6));
+    let scale = scale_of(values.iter().chain(paper_values).map(|v| v.norm()));
+    let tidy = |v: f64| round_off(v, scale, EIGEN_ROUND_OFF);
     for (e, p) in values.iter().zip(paper_values) {
-        eig.push_row([e.re, e.im, p.re, p.im])?;
+        eig.push_row([tidy(e.re), tidy(e.im), tidy(p.re), tidy(p.im)])?;
     }
     Ok(vec![stiff, bcols, eig])
 }
@@ -301,17 +312,26 @@ pub fn run(args: &LgmssModelArgs) -> Result<(), CliError> {
     if args.common.quiet {
         return Ok(());
     }
+    // Round-off of the balanced wrench (1e-16 N next to the weight) prints as 0:
+    // forces relative to m_c g, torques to l m_c g.
+    let weight = lin.mass * lin.gravity;
+    let force =
+        |f: f64| ambkit_report::number::round_off(f, weight, ambkit_report::number::ROUND_OFF);
+    let arm = model.suspension.core().length();
+    let torque = |t: f64| {
+        ambkit_report::number::round_off(t, arm * weight, ambkit_report::number::ROUND_OFF)
+    };
     let mut text = format!(
         "{}\nLinearized at yaw {} deg. Equilibrium: F = [{}, {}, {}] N (m_c g = {} N), T = [{}, {}, {}] N m.\n\n",
         super::summary(&model),
         fmt(yaw.to_degrees()),
-        fmt(wrench.force[0]),
-        fmt(wrench.force[1]),
-        fmt(wrench.force[2]),
+        fmt(force(wrench.force[0])),
+        fmt(force(wrench.force[1])),
+        fmt(force(wrench.force[2])),
         fmt(lin.mass * lin.gravity),
-        fmt(wrench.torque[0]),
-        fmt(wrench.torque[1]),
-        fmt(wrench.torque[2]),
+        fmt(torque(wrench.torque[0])),
+        fmt(torque(wrench.torque[1])),
+        fmt(torque(wrench.torque[2])),
     );
     if let Some(x) = &exact {
         text.push_str(&format!(
