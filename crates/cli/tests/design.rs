@@ -262,7 +262,8 @@ shaft_radius = "5 cm"
     let f = write("slew.toml", &format!("{req}[search]\npoles = [8, 12]\n"));
     let out = ambkit(&["design", "search", &f]);
     assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
+    // The message is printed once (issue 11), wrapped by miette: compare unwrapped.
+    let err = flat(&String::from_utf8_lossy(&out.stderr));
     assert!(
         err.contains("binding constraint") && err.contains("amplifier"),
         "{err}"

@@ -64,6 +64,15 @@ pub fn with_plot(args: &[&str], file: &str) -> (String, String) {
     )
 }
 
+/// A miette report with its line wrapping undone (the `│` gutter and runs of
+/// whitespace made single spaces), for checking phrases that may wrap.
+pub fn flat(text: &str) -> String {
+    text.replace('│', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// `|a - b| <= rel |b|` (with a floor so that b = 0 means a = 0).
 pub fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs().max(1e-300)
