@@ -365,6 +365,10 @@ pub struct ReportArgs {
 
 /// `ambkit lgmss <verb>`.
 #[derive(Debug, Subcommand)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "parsed once per process; the simulation's options are text until checked"
+)]
 pub enum LgmssCommand {
     /// K matrices (eq. 54), equilibrium currents I_o, A (eq. 39), B (eq. 48) and the
     /// open-loop eigenvalues at a yaw angle; with --exact the model from the

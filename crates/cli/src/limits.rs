@@ -106,7 +106,7 @@ pub fn parse_size(text: &str) -> Result<u64, CliError> {
         _ => return Err(bad()),
     };
     let bytes = value * factor;
-    if !(bytes.is_finite() && bytes >= 1.0) {
+    if !bytes.is_finite() || bytes < 1.0 {
         return Err(bad());
     }
     Ok(bytes.min(u64::MAX as f64) as u64)
@@ -193,7 +193,7 @@ impl Demand {
 
     fn check_against(&self, limits: Limits) -> Result<(), CliError> {
         if let Some(max) = limits.max_memory
-            && !(self.bytes <= max as f64)
+            && (self.bytes > max as f64 || self.bytes.is_nan())
         {
             return Err(CliError::argument(
                 format!(
@@ -216,7 +216,7 @@ impl Demand {
         }
         if let Some(work) = self.work
             && limits.work
-            && !(work.amount() <= work.cap())
+            && (work.amount() > work.cap() || work.amount().is_nan())
         {
             return Err(CliError::argument(
                 format!(

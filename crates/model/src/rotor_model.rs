@@ -695,7 +695,7 @@ fn read_segment(
             match (length, count) {
                 (Some(l), Some(c)) if l > 0.0 => Some(vec![l / c as f64; c]),
                 // A bad element count is its own (root) error: no length error after it.
-                (Some(l), _) if !(l > 0.0) => {
+                (Some(l), _) if l <= 0.0 || l.is_nan() => {
                     cx.push(zero_length(
                         n,
                         &seg.key_path("length"),
