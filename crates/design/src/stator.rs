@@ -309,9 +309,12 @@ pub struct BearingMass {
     /// Stator iron: back-iron ring `π(r_s² − r_c²) ℓ` plus poles `n w (r_c − r_p) ℓ`, kg.
     pub stator_iron: f64,
     /// All coils: `n k_cu ρ_cu A_c l_turn`, kg: each coil is a bundle of cross-section
-    /// `A_c` (one coil side) swept along the mean turn length `l_turn = 2(ℓ + w + t)`
-    /// (rectangular turn through the coil-side centres), `t = A_c/(r_c − r_p)` the
-    /// coil-side thickness.
+    /// `A_c` (one coil side) swept along its mean turn. The coil wraps the pole (width
+    /// `w`, axial length `ℓ`) with a side of thickness `t = A_c/(r_c − r_p)` on each
+    /// flank of the pole (the half slot of spec 3.4/5.3.5, `r_p tan(π/n) − w/2` wide
+    /// for removable coils) and end turns of the same thickness beyond each end of the
+    /// iron, so the turn through the coil-side centres is the rectangle
+    /// `(w + t) × (ℓ + t)`: `l_turn = 2(ℓ + w + 2t)`.
     pub coils: f64,
     /// Journal `π ρ ℓ (r_j² − r_r²)`, kg.
     pub journal: f64,
@@ -361,7 +364,8 @@ pub fn bearing_mass(
         + n * w * (coil_radius - pole.pole_radius);
     let stator_iron = densities.stator_iron * iron_area * l;
     let t = coil_area / (coil_radius - pole.pole_radius);
-    let turn = 2.0 * (l + w + t);
+    // the turn through the coil-side centres: t/2 outside the pole on every side
+    let turn = 2.0 * ((w + t) + (l + t));
     let coils = n * copper_factor * densities.copper * coil_area * turn;
     let journal = PI * densities.journal * l * (pole.journal_radius.powi(2) - shaft_radius.powi(2));
     let total = stator_iron + coils + journal;

@@ -124,27 +124,155 @@ fn sec_5_3_revisited_eight_pole() {
     assert!(close(d.journal_speed.surface_speed, 53.81, 0.01));
 }
 
-/// 5.3.6 completed design (held out in the text; computed with densities 8120 kg/m³
-/// iron and journal, 8960 kg/m³ copper, copper factor 0.5, turn length 2(l + w + t),
-/// end turns t = A_c/(r_c − r_p) on each side). Exact square journal f_i = 0.27991.
-/// Tolerance 1e-3 relative.
+/// 5.3.6 completed design (the text's breakdown is held out in our copy; its total
+/// weight 16.57 kg and volume 1135 cm³ are quoted in issue 12). Densities 8120 kg/m³ iron
+/// and journal, 8960 kg/m³ copper, copper factor 0.5, exact square journal
+/// f_i = 0.27991, coil sides t = A_c/(r_c − r_p) = 1.9739 cm on each flank of the pole
+/// and as end turns beyond each end of the iron.
+///
+/// Mean turn (issue 12 item 5): the turn through the coil-side centres of a coil of
+/// thickness t wrapped round a w × ℓ pole is the rectangle (w + t) × (ℓ + t), so
+/// l_turn = 2(ℓ + w + 2t) = 36.422 cm. Before the fix ambkit used 2(ℓ + w + t)
+/// = 32.474 cm: coils 2.1150 kg, total 16.091 kg, capacity/weight 41.191. After:
+/// coils 2.3720 kg, total 16.348 kg, capacity/weight 40.543. Volume π r_s²(ℓ + 2t)
+/// = 4108.3 cm³ and package length 16.792 cm are unchanged. Tolerance 1e-4 relative.
 #[test]
-fn sec_5_3_completed_design_weights() {
+fn sec_5_3_6_completed_design_weights() {
     let d = design(&req(), &DesignChoices::section_5_3(), &catalog()).unwrap();
     assert!(close(d.iron_ratio, 0.279908, 1e-6));
     let m = d.mass;
-    let rel = |a: f64, b: f64| ((a - b) / b).abs() < 1e-3;
-    assert!(rel(m.stator_iron, 8.6538), "{}", m.stator_iron);
-    assert!(rel(m.coils, 2.1150), "{}", m.coils);
-    assert!(rel(m.journal, 5.3225), "{}", m.journal);
-    assert!(rel(m.total, 16.091), "{}", m.total);
+    let rel = |a: f64, b: f64| ((a - b) / b).abs() < 1e-4;
+    let (l, w, rp) = (d.pole.axial_length, d.pole.pole_width, d.pole.pole_radius);
+    let t = d.coil_area / (d.coil_radius - rp);
+    assert!(rel(t, 1.97392e-2), "{t}");
+    assert!(rel(m.stator_iron, 8.65378), "{}", m.stator_iron);
+    assert!(rel(m.coils, 2.37201), "{}", m.coils);
+    assert!(rel(m.journal, 5.32252), "{}", m.journal);
+    assert!(rel(m.total, 16.3483), "{}", m.total);
     assert!(
-        rel(m.capacity_per_weight, 41.191),
+        rel(m.capacity_per_weight, 40.5434),
         "{}",
         m.capacity_per_weight
     );
-    assert!(rel(m.volume, 4.1083e-3), "{}", m.volume);
-    assert!(rel(m.axial_length, 0.16792), "{}", m.axial_length);
+    assert!(rel(m.volume, 4.10828e-3), "{}", m.volume);
+    assert!(rel(m.axial_length, 0.167922), "{}", m.axial_length);
+    // Before the fix: the same coil swept along 2(ℓ + w + t) (the old pinned numbers).
+    let copper_per_metre = 8.0 * 0.5 * 8960.0 * d.coil_area;
+    let old_coils = copper_per_metre * 2.0 * (l + w + t);
+    assert!(rel(old_coils, 2.11496), "{old_coils}");
+    let old_total = m.stator_iron + old_coils + m.journal;
+    assert!(rel(old_total, 16.0912), "{old_total}");
+    assert!(rel(6500.0 / (old_total * 9.80665), 41.1911));
+    // Second method for the copper: the winding is a rectangular frame of radial
+    // height h = r_c − r_p round the pole, outer box (w + 2t) × (ℓ + 2t) less the
+    // pole's w × ℓ, so its volume is h((w + 2t)(ℓ + 2t) − w ℓ) = A_c 2(ℓ + w + 2t)
+    // exactly; 2(ℓ + w + t) misses 2 h t² per coil (half the four corner blocks).
+    let h = d.coil_radius - rp;
+    let frame = h * ((w + 2.0 * t) * (l + 2.0 * t) - w * l);
+    assert!(close(m.coils, 8.0 * 0.5 * 8960.0 * frame, 1e-12));
+    assert!(close(
+        m.coils - old_coils,
+        8.0 * 0.5 * 8960.0 * 2.0 * h * t * t,
+        1e-12
+    ));
+    // Second method for the stator iron: count the cross-section on a fine grid
+    // (back-iron ring r_c..r_s plus 8 rectangular poles w wide from r_p to r_c).
+    let (rc, rs) = (d.coil_radius, d.outer_radius);
+    let cells = 1600;
+    let step = 2.0 * rs / cells as f64;
+    let mut inside = 0usize;
+    for i in 0..cells {
+        for j in 0..cells {
+            let (x, y) = (-rs + (i as f64 + 0.5) * step, -rs + (j as f64 + 0.5) * step);
+            let r = x.hypot(y);
+            let ring = (rc..=rs).contains(&r);
+            let pole = (rp..rc).contains(&r)
+                && (0..8).any(|k| {
+                    let a = k as f64 * PI / 4.0 + PI / 8.0;
+                    let along = x * a.cos() + y * a.sin();
+                    let across = -x * a.sin() + y * a.cos();
+                    along > 0.0 && across.abs() <= w / 2.0
+                });
+            if ring || pole {
+                inside += 1;
+            }
+        }
+    }
+    let grid_iron = 8120.0 * inside as f64 * step * step * l;
+    assert!(
+        (grid_iron / m.stator_iron - 1.0).abs() < 2e-3,
+        "grid {grid_iron} vs {}",
+        m.stator_iron
+    );
+}
+
+/// 5.3.6 against the print (errata 37 and 38). The text prints a total weight of
+/// 16.57 kg and a total volume of 1135 cm³ (issue 12; the breakdown is held out).
+///
+/// Weight: ambkit's 16.348 kg is 1.3 % lower. The print states neither its densities
+/// nor its turn model; with ambkit's iron and journal its total needs a copper mean
+/// turn of 39.83 cm, inside the coil's own bounds (inner turn 2(ℓ + w) = 28.53 cm,
+/// outer turn 2(ℓ + w + 4t) = 44.32 cm) but 9 % beyond the centre line: a model
+/// difference, not an arithmetic one. Asserted: both totals, the implied turn and
+/// the bounds (1e-4 relative).
+///
+/// Volume: 1135 cm³ cannot be the bearing's volume. From printed numbers alone, the
+/// envelope holds the stator over its iron length, π r_s² ℓ = π 8.828² 12.841 =
+/// 3143.9 cm³, and 16.57 kg of material no denser than copper (8960 kg/m³) fills at
+/// least 1849.3 cm³: both exceed 1135. ambkit's envelope π r_s²(ℓ + 2t) = 4108.3 cm³,
+/// and no sum of the bearing's parts (stator iron 1065.7, journal 655.5, copper
+/// 264.7, winding 529.5 cm³) comes within 4 % of 1135 (brute force over the subsets).
+#[test]
+fn sec_5_3_6_print_weight_and_volume_differences() {
+    let d = design(&req(), &DesignChoices::section_5_3(), &catalog()).unwrap();
+    let m = d.mass;
+    let rel = |a: f64, b: f64, tol: f64| ((a - b) / b).abs() < tol;
+    let (printed_total, printed_volume) = (16.57, 1135e-6);
+    assert!(rel(m.total, 16.3483, 1e-4));
+    assert!(rel(printed_total / m.total - 1.0, 0.013563, 1e-2));
+    let (l, w, rp) = (d.pole.axial_length, d.pole.pole_width, d.pole.pole_radius);
+    let t = d.coil_area / (d.coil_radius - rp);
+    let copper_per_metre = 8.0 * 0.5 * 8960.0 * d.coil_area;
+    let implied_turn = (printed_total - m.stator_iron - m.journal) / copper_per_metre;
+    assert!(rel(implied_turn, 0.398333, 1e-4), "{implied_turn}");
+    let (inner, centre, outer) = (
+        2.0 * (l + w),
+        2.0 * (l + w + 2.0 * t),
+        2.0 * (l + w + 4.0 * t),
+    );
+    assert!(rel(inner, 0.285330, 1e-4) && rel(outer, 0.443243, 1e-4));
+    assert!(inner < implied_turn && implied_turn < outer);
+    assert!(rel(implied_turn / centre - 1.0, 0.0937, 1e-2));
+    // Volume: bounds from printed numbers only.
+    let cylinder = PI * 0.08828f64.powi(2) * 0.12841;
+    assert!(rel(cylinder, 3.14390e-3, 1e-4), "{cylinder}");
+    let densest = printed_total / 8960.0;
+    assert!(rel(densest, 1.84933e-3, 1e-4));
+    assert!(printed_volume < densest && printed_volume < cylinder);
+    assert!(rel(m.volume, 4.10828e-3, 1e-4));
+    // ambkit's parts, and no sum of them near the printed number.
+    let parts = [
+        m.stator_iron / 8120.0,
+        m.journal / 8120.0,
+        m.coils / 8960.0,
+        m.coils / 8960.0 / 0.5,
+    ];
+    for (v, want) in parts
+        .iter()
+        .zip([1.06574e-3, 6.55482e-4, 2.64734e-4, 5.29467e-4])
+    {
+        assert!(rel(*v, want, 1e-4), "{v} vs {want}");
+    }
+    for mask in 1u32..16 {
+        let sum: f64 = (0..4)
+            .filter(|k| mask & (1 << k) != 0)
+            .map(|k| parts[k])
+            .sum();
+        assert!(
+            (sum / printed_volume - 1.0).abs() > 0.04,
+            "parts {mask:04b} sum to {sum}"
+        );
+    }
 }
 
 /// Text uses |df/dt| = 5e6 N/s, though 5.3 says the slew is f_max Ω_max = 5.445e6 N/s.
