@@ -63,6 +63,12 @@ const DEFAULT_DESIGN: (&str, &str) = (
     include_str!("../../../examples/design/sec_5_3.toml"),
 );
 
+/// The bundled coil sizing of the default report (spec 3.2, Table 3.1).
+const DEFAULT_COILS: (&str, &str) = (
+    "examples/design/sec_3_2.toml",
+    include_str!("../../../examples/design/sec_3_2.toml"),
+);
+
 /// The sample interval of the discretization section (spec 7.19 uses 100 us).
 const REPORT_SAMPLE_TIME: f64 = 1e-4;
 
@@ -73,11 +79,13 @@ enum FileKind {
     Lgmss,
     Actuator,
     Design,
+    Coils,
     Lti,
 }
 
-/// What `path` defines: `[rotor]`, `[lgmss]`, `[actuator]` or `[requirements]` (a
-/// design spec) headers decide; anything else is read as an LTI model.
+/// What `path` defines: `[rotor]`, `[lgmss]`, `[actuator]`, `[requirements]` (a
+/// design spec) or `[coil_sizing]` headers decide; anything else is read as an LTI
+/// model.
 fn file_kind(path: &Path) -> FileKind {
     let Ok(text) = std::fs::read_to_string(path) else {
         return FileKind::Lti;
@@ -87,6 +95,7 @@ fn file_kind(path: &Path) -> FileKind {
         ("lgmss", FileKind::Lgmss),
         ("actuator", FileKind::Actuator),
         ("requirements", FileKind::Design),
+        ("coil_sizing", FileKind::Coils),
     ];
     for line in text.lines() {
         let name = line.trim_start().trim_start_matches('[');
@@ -109,7 +118,7 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
         None => "ambkit report: bundled default system".to_string(),
     };
     let mut report = HtmlReport::new(title)
-        .subtitle("Linear systems (eigenvalues, frequency and step response, discretization, margins), magnetic actuators (forces, K_i, K_x, inductance, slew rate, force maps), large-gap suspension, rotors and AMB closed loops (modes, stability, poles and zeros, sensitivity) and bearing design (sizing sequence, design search)")
+        .subtitle("Linear systems (eigenvalues, frequency and step response, discretization, margins), magnetic actuators (forces, K_i, K_x, inductance, slew rate, force maps), large-gap suspension, rotors and AMB closed loops (modes, stability, poles and zeros, sensitivity) and bearing design (sizing sequence, design search, coil sizing)")
         .meta("ambkit", env!("CARGO_PKG_VERSION"));
     match &args.file {
         None => {
@@ -131,6 +140,8 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
                 Path::new("."),
             )?;
             report.push_section(super::design::report_section(&spec)?);
+            let coils = ambkit_model::parse_coil_sizing_spec(DEFAULT_COILS.1, DEFAULT_COILS.0)?;
+            report.push_section(super::design::coils::report_section(&coils)?);
         }
         Some(path) => {
             let section = match file_kind(path) {
@@ -140,6 +151,9 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
                     super::actuator::report_section(&super::actuator::load(path)?)?
                 }
                 FileKind::Design => super::design::report_section(&super::design::load(path)?)?,
+                FileKind::Coils => super::design::coils::report_section(
+                    &ambkit_model::load_coil_sizing_spec(path)?,
+                )?,
                 FileKind::Lti => model_section(&super::lti::load(path)?)?,
             };
             report.push_section(section);

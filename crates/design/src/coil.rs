@@ -265,3 +265,105 @@ pub fn biased_coil_rms_ampere_turns(
     check_non_negative("rms_perturbation", rms_perturbation)?;
     Ok(turns * bias_current.hypot(rms_perturbation))
 }
+
+/// A coil-sizing problem of spec 3.1-3.2: a selection law on a stator whose gain is
+/// `K_i = k μ0 N² A_g I_b / g0²`, a load case and the thermal limits; sized at one or
+/// more bias flux densities ([`size_coils_at_bias`], [`coil_sizing_table`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoilSizingCase {
+    /// The current selection law `C = [C_x C_y | C_b]`.
+    pub law: SelectionLaw,
+    /// Nominal gap `g0`, m.
+    pub gap: f64,
+    /// Pole-face (gap) area `A_g`, m².
+    pub gap_area: f64,
+    /// `k` of `K_i = k μ0 N² A_g I_b / g0²` (3 for the six-pole stator of spec 3.2).
+    pub gain_coefficient: f64,
+    /// The static and sinusoidal loads.
+    pub load: LoadCase,
+    /// Copper factor and current density.
+    pub limits: CoilLimits,
+    /// Turns per coil, when known: gives the RMS currents in amperes.
+    pub turns: Option<f64>,
+}
+
+impl CoilSizingCase {
+    /// The six-pole example of spec 3.2: the law of [`SelectionLaw::six_pole_example`],
+    /// `g0 = 0.2 mm`, `A_g = 0.001 m²`, `k = 3`, `f_y0 = 200 N`, `f_xs = f_ys = 75 N`,
+    /// `k_cu = 0.5`, `J_max = 600 A/cm²`. The text gives no number of turns.
+    pub fn section_3_2() -> Self {
+        Self {
+            law: SelectionLaw::six_pole_example(),
+            gap: 0.2e-3,
+            gap_area: 0.001,
+            gain_coefficient: 3.0,
+            load: LoadCase {
+                static_x: 0.0,
+                static_y: 200.0,
+                sinusoidal_x: 75.0,
+                sinusoidal_y: 75.0,
+            },
+            limits: CoilLimits::default(),
+            turns: None,
+        }
+    }
+}
+
+/// The coils of a [`CoilSizingCase`] at one bias flux density: one column group of
+/// spec Table 3.1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BiasCoilSizing {
+    /// Bias flux density `B_b`, T.
+    pub bias_density: f64,
+    /// `N I_b = B_b g0 / μ0` and `N/K_i`.
+    pub scaling: BiasScaling,
+    /// The ampere-turn factors `𝓘_b`, `𝓘_x`, `𝓘_y`.
+    pub factors: CoilFactors,
+    /// RMS ampere-turns and areas of every coil.
+    pub sizing: CoilSizing,
+    /// RMS currents, A, when the case gives the turns.
+    pub rms_currents: Option<Vec<f64>>,
+}
+
+/// Sizes the coils of `case` at bias flux density `bias_density` (T), spec 3.2:
+/// `𝓘_b = N C_b I_b`, `[𝓘_x 𝓘_y] = N C_f K_i⁻¹`, then [`size_coils`].
+pub fn size_coils_at_bias(case: &CoilSizingCase, bias_density: f64) -> Result<BiasCoilSizing> {
+    let scaling = BiasScaling::from_bias_density(
+        bias_density,
+        case.gap,
+        case.gap_area,
+        case.gain_coefficient,
+    )?;
+    let factors = coil_factors(&case.law, &scaling)?;
+    let sizing = size_coils(&factors, &case.load, &case.limits)?;
+    let rms_currents = match case.turns {
+        Some(n) => Some(sizing.rms_currents(n)?),
+        None => None,
+    };
+    Ok(BiasCoilSizing {
+        bias_density,
+        scaling,
+        factors,
+        sizing,
+        rms_currents,
+    })
+}
+
+/// Spec Table 3.1 for any case: the coils sized at each bias flux density of
+/// `bias_densities` (T), in order. Errors on an empty list or a bad density.
+pub fn coil_sizing_table(
+    case: &CoilSizingCase,
+    bias_densities: &[f64],
+) -> Result<Vec<BiasCoilSizing>> {
+    if bias_densities.is_empty() {
+        return Err(DesignError::DimensionMismatch {
+            what: "bias flux densities",
+            expected: 1,
+            found: 0,
+        });
+    }
+    bias_densities
+        .iter()
+        .map(|&b| size_coils_at_bias(case, b))
+        .collect()
+}

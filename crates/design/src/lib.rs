@@ -34,8 +34,9 @@ pub use capacity::{
     specific_capacity_table, table_2_3,
 };
 pub use coil::{
-    BiasScaling, CoilFactors, CoilLimits, CoilSizing, LoadCase, SelectionLaw,
-    biased_coil_rms_ampere_turns, coil_factors, rms_ampere_turns, size_coils,
+    BiasCoilSizing, BiasScaling, CoilFactors, CoilLimits, CoilSizing, CoilSizingCase, LoadCase,
+    SelectionLaw, biased_coil_rms_ampere_turns, coil_factors, coil_sizing_table, rms_ampere_turns,
+    size_coils, size_coils_at_bias,
 };
 pub use error::{DesignError, Result};
 pub use search::{

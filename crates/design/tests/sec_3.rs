@@ -73,6 +73,73 @@ fn sec_3_2_rms_ampere_turns_and_areas() {
     );
 }
 
+/// Spec Table 3.1 (held out in our copy: derived here) through the general
+/// [`coil_sizing_table`]: per-coil RMS ampere-turns and areas of the six-pole example
+/// at B_b = 0.6 T and 0.3 T. Second method: each coil by hand from 3.2's closed forms
+/// `𝓘_b = ±B_b g0/μ0`, `𝓘_x, 𝓘_y = C/(15 B_b)` (N/K_i = g0/(3 A_g B_b)). The text
+/// gives no number of turns, so the RMS-current column exists only with `turns`
+/// (here 100, to show it is `|N I|/N`). Tolerance 1e-4 A-turns and 1e-6 cm².
+///
+/// | coil | 0.6 T: A-turns | cm² | 0.3 T: A-turns | cm² |
+/// |---|---|---|---|---|
+/// | 1 | 117.8626 | 0.392875 | 92.9411 | 0.309804 |
+/// | 2 | 106.7668 | 0.355889 | 70.9542 | 0.236514 |
+/// | 3 | 84.5873 | 0.281958 | 28.1135 | 0.093712 |
+/// | 4 | 73.5073 | 0.245024 | 12.2390 | 0.040797 |
+/// | 5 | 84.5873 | 0.281958 | 28.1135 | 0.093712 |
+/// | 6 | 106.7668 | 0.355889 | 70.9542 | 0.236514 |
+#[test]
+fn sec_3_2_table_3_1_coil_sizing_table() {
+    let case = CoilSizingCase::section_3_2();
+    let table = coil_sizing_table(&case, &[0.6, 0.3]).unwrap();
+    let want = [
+        (
+            0.6,
+            [117.8626, 106.7668, 84.5873, 73.5073, 84.5873, 106.7668],
+            [0.392875, 0.355889, 0.281958, 0.245024, 0.281958, 0.355889],
+        ),
+        (
+            0.3,
+            [92.9411, 70.9542, 28.1135, 12.2390, 28.1135, 70.9542],
+            [0.309804, 0.236514, 0.093712, 0.040797, 0.093712, 0.236514],
+        ),
+    ];
+    assert_eq!(table.len(), 2);
+    for (col, (bb, ni, area)) in table.iter().zip(want) {
+        assert_eq!(col.bias_density, bb);
+        assert!(col.rms_currents.is_none());
+        for j in 0..6 {
+            assert!(
+                close(col.sizing.rms_ampere_turns[j], ni[j], 1e-4),
+                "{bb} T coil {}: {}",
+                j + 1,
+                col.sizing.rms_ampere_turns[j]
+            );
+            assert!(close(col.sizing.areas[j] * 1e4, area[j], 1e-6));
+            // by hand: mean = 𝓘_b + 𝓘_y f_y0, ripple ½(𝓘_x f_xs)² + ½(𝓘_y f_ys)²
+            let [cx, cy, cb] = SelectionLaw::six_pole_example().rows[j];
+            let ib = cb * bb * 0.2e-3 / MU0;
+            let (ix, iy) = (cx / (15.0 * bb), cy / (15.0 * bb));
+            let mean = ib + iy * 200.0;
+            let hand = (mean * mean + 0.5 * (ix * 75.0).powi(2) + 0.5 * (iy * 75.0).powi(2)).sqrt();
+            assert!(close(col.sizing.rms_ampere_turns[j], hand, 1e-9));
+        }
+        assert_eq!(col.sizing.worst_coil, 0);
+    }
+    // the text: "about 0.4 cm²" at 0.6 T and "about 0.31 cm²" at 0.3 T
+    assert!(close(table[0].sizing.worst_area * 1e4, 0.4, 0.01));
+    assert!(close(table[1].sizing.worst_area * 1e4, 0.31, 0.005));
+    let with_turns = CoilSizingCase {
+        turns: Some(100.0),
+        ..case.clone()
+    };
+    let col = size_coils_at_bias(&with_turns, 0.6).unwrap();
+    let amps = col.rms_currents.unwrap();
+    assert!(close(amps[0], 1.178626, 1e-6));
+    assert!(coil_sizing_table(&case, &[]).is_err());
+    assert!(size_coils_at_bias(&case, 0.0).is_err());
+}
+
 fn sec_3_6_params() -> StatorParams {
     let ag = required_gap_area(
         500.0,

@@ -23,6 +23,9 @@
 //!   `[[sensor]]`, `[[actuator]]`, `[[controller]]`) into a [`RotorModel`];
 //! - [`load_design_spec`] / [`parse_design_spec`] read bearing-design specs
 //!   (`[requirements]`, `[choices]`, `[catalog]`, `[search]`) into a [`DesignSpec`];
+//! - [`load_coil_sizing_spec`] / [`parse_coil_sizing_spec`] read coil-sizing specs
+//!   (`[coil_sizing]`: selection law, stator, bias densities, loads; spec Table 3.1)
+//!   into a [`CoilSizingSpec`];
 //! - [`ModelError`] and its [`Issue`]s.
 //!
 //! It depends on the physics crates (`ambkit-lti`, `ambkit-magnetics`, `ambkit-design`,
@@ -46,6 +49,7 @@
 #![deny(missing_docs)]
 
 mod actuator_model;
+mod coil_model;
 mod design_model;
 mod document;
 mod error;
@@ -60,6 +64,10 @@ pub use actuator_model::{
     ACTUATOR_COMMON_KEYS, ACTUATOR_TOP_LEVEL_KEYS, ACTUATOR_TYPES, ActuatorModel, FORCE_COMPONENTS,
     MATERIAL_PRESETS, OperatingPoint, POSE_KEYS, load_actuator_model, parse_actuator_model,
     parse_controls, parse_pose, parse_range,
+};
+pub use coil_model::{
+    COIL_SIZING_KEYS, COIL_SIZING_TOP_LEVEL_KEYS, CoilSizingSpec, SELECTION_LAW_PRESETS,
+    load_coil_sizing_spec, parse_coil_sizing_spec,
 };
 pub use design_model::{
     AMPLIFIER_KEYS, CATALOG_KEYS, CHOICE_KEYS, DESIGN_TOP_LEVEL_KEYS, DesignSearch, DesignSpec,

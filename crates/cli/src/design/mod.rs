@@ -1,6 +1,8 @@
 //! `ambkit design <verb>`: the chapter-3/chapter-5 sizing sequence for given choices
-//! (`size`) and the search over the free parameters of spec Table 3.3 (`search`).
+//! (`size`), the per-coil sizing of a selection law (`coils`, spec Table 3.1) and the
+//! search over the free parameters of spec Table 3.3 (`search`).
 
+pub mod coils;
 pub mod search;
 pub mod size;
 
@@ -20,6 +22,10 @@ pub enum DesignCommand {
     /// weights (spec 5.2-5.4; the chapter-3 stator sizing of 3.6 when the spec gives a
     /// coil area instead of amplifier requirements).
     Size(DesignSizeArgs),
+    /// Size the coils of a current selection law: per-coil RMS ampere-turns, RMS
+    /// currents (with turns) and coil areas at each bias flux density (spec 3.1-3.2,
+    /// Table 3.1).
+    Coils(DesignCoilsArgs),
     /// Search the free design parameters (poles, coil arrangement, iron ratio, flux
     /// splitting, biasing ratio, material, coil packing, amplifier) for the best design
     /// and a Pareto front.
@@ -30,6 +36,16 @@ pub enum DesignCommand {
 #[derive(Debug, Args)]
 pub struct DesignSizeArgs {
     /// Design spec (TOML) with `[requirements]` and optional `[choices]`, `[catalog]`.
+    pub file: PathBuf,
+    /// Shared options.
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `ambkit design coils`.
+#[derive(Debug, Args)]
+pub struct DesignCoilsArgs {
+    /// Coil-sizing spec (TOML) with a `[coil_sizing]` table.
     pub file: PathBuf,
     /// Shared options.
     #[command(flatten)]
@@ -60,6 +76,7 @@ pub struct DesignSearchArgs {
 pub fn run(command: &DesignCommand) -> Result<(), CliError> {
     match command {
         DesignCommand::Size(a) => size::run(a),
+        DesignCommand::Coils(a) => coils::run(a),
         DesignCommand::Search(a) => search::run(a),
     }
 }
