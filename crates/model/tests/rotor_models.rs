@@ -13,7 +13,8 @@ use ambkit_model::{
     FeedbackSign, IssueKind, ModelError, RotorModel, load_rotor_model, parse_rotor_model,
 };
 use ambkit_rotor::pinned_beam::{
-    DIAMETER_MODELLED, PinnedBeam, printed_interlacing_repair_0_5, printed_pid_sum,
+    DIAMETER_MODELLED, PinnedBeam, book_material, printed_interlacing_repair_0_5,
+    printed_pid_expanded, table_8_3_pid,
 };
 use ambkit_rotor::{Complex64, ControlLaw};
 
@@ -29,23 +30,10 @@ fn sorted(mut v: Vec<Complex64>) -> Vec<Complex64> {
     v
 }
 
-/// Spec 8.13.1/8.15.1: examples/rotor/pinned_beam.toml builds the `PinnedBeam` fixture
-/// (1 inch, 0.5 % damping, sensor at 50 cm, printed H_ir times the sum-form H_PID):
-/// every closed-loop eigenvalue equal to 1e-9 relative.
-#[test]
-fn sec_8_15_1_pinned_beam_file_reproduces_the_fixture() {
-    let model = example("pinned_beam.toml");
-    assert_eq!(model.modes, Some(6));
-    assert!((model.modal_damping - 0.005).abs() < 1e-15);
-    assert_eq!(model.feedback, FeedbackSign::Negative);
-    assert_eq!(model.controllers.len(), 2);
-    assert_eq!(model.controllers[0].input, "S.x");
-    assert_eq!(model.controllers[1].output, "A.y");
+/// Every closed-loop eigenvalue of `model` equals the fixture's with `law` (1e-9 relative).
+fn same_closed_loop(model: &RotorModel, beam: &PinnedBeam, law: &[ambkit_lti::TransferFunction]) {
     let from_file = model.closed_loop(0.0).unwrap();
-    let beam = PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5);
-    let mut law = printed_interlacing_repair_0_5().unwrap();
-    law.push(printed_pid_sum().unwrap());
-    let fixture = beam.closed_loop(&law).unwrap();
+    let fixture = beam.closed_loop(law).unwrap();
     assert_eq!(from_file.system.states(), fixture.system.states());
     let a = sorted(ambkit_lti::eigen::eigenvalues(from_file.system.a()).unwrap());
     let b = sorted(ambkit_lti::eigen::eigenvalues(fixture.system.a()).unwrap());
@@ -54,6 +42,112 @@ fn sec_8_15_1_pinned_beam_file_reproduces_the_fixture() {
         assert!((x - y).norm() <= 1e-9 * y.norm(), "{x} vs {y}");
     }
     assert!(from_file.eigen_table().unwrap().stable);
+}
+
+/// The transfer-function factors of a parsed model's controller.
+fn factors(model: &RotorModel, k: usize) -> &[ambkit_lti::TransferFunction] {
+    match &model.controllers[k].law {
+        ControlLaw::Factors(f) => f,
+        other => panic!("controller {k} is not a factor law: {other:?}"),
+    }
+}
+
+fn same_coefficients(a: &ambkit_lti::TransferFunction, b: &ambkit_lti::TransferFunction) {
+    let pairs = a
+        .numerator()
+        .coeffs()
+        .iter()
+        .zip(b.numerator().coeffs())
+        .chain(
+            a.denominator()
+                .coeffs()
+                .iter()
+                .zip(b.denominator().coeffs()),
+        );
+    assert_eq!(a.numerator().coeffs().len(), b.numerator().coeffs().len());
+    assert_eq!(
+        a.denominator().coeffs().len(),
+        b.denominator().coeffs().len()
+    );
+    for (x, y) in pairs {
+        assert!((x - y).abs() <= 1e-12 * y.abs(), "{x} vs {y}");
+    }
+}
+
+/// Issue 12 item 7: examples/rotor/pinned_beam.toml is the book's beam and Table 8.3's
+/// controller, read back from the parsed model: 60 Timoshenko elements of 1 cm,
+/// 25.4 mm, E = 2.06e11 Pa, rho = 7850 kg/m^3, nu = 0.3 with Cowper's shear
+/// coefficient (6 (1 + nu)/(7 + 6 nu) = 0.886364 for a solid section), the pin at
+/// 10 cm, 6 modes, 0.5 % damping, and the factors printed H_ir x the series-form
+/// H_PID 9e6 (0.00186 s + 1)(s + 33)/(s (0.000124 s + 1)) (exact coefficients, 1e-12).
+#[test]
+fn sec_8_15_1_pinned_beam_file_is_the_book_beam_and_table_8_3_controller() {
+    let model = example("pinned_beam.toml");
+    let shaft = model.rotor.shaft();
+    assert_eq!(shaft.len(), 60);
+    for e in shaft {
+        assert!((e.length - 0.01).abs() < 1e-15);
+        assert!((e.outer_diameter - 0.0254).abs() < 1e-15);
+        assert_eq!(e.inner_diameter, 0.0);
+        assert!(e.shear_effects && e.rotary_inertia);
+        assert_eq!(e.shear_coefficient, ambkit_rotor::ShearCoefficient::Cowper);
+        assert_eq!(e.material, book_material());
+        assert!((e.material.density - 7850.0).abs() < 1e-9);
+        assert!((e.material.young - 2.06e11).abs() < 1.0);
+        assert!((e.material.poisson() - 0.3).abs() < 1e-12);
+        assert!((e.kappa() - 7.8 / 8.8).abs() < 1e-12);
+    }
+    assert_eq!(model.modes, Some(6));
+    assert!((model.modal_damping - 0.005).abs() < 1e-15);
+    assert_eq!(model.feedback, FeedbackSign::Negative);
+    assert_eq!(model.controllers.len(), 2);
+    assert_eq!(model.controllers[0].input, "S.x");
+    assert_eq!(model.controllers[1].output, "A.y");
+    assert!((model.sensors[0].position - 0.5).abs() < 1e-15);
+    assert!((model.actuators[0].position - 0.45).abs() < 1e-15);
+    let mut law = printed_interlacing_repair_0_5().unwrap();
+    law.push(table_8_3_pid().unwrap());
+    for k in 0..2 {
+        let f = factors(&model, k);
+        assert_eq!(f.len(), 3);
+        for (a, b) in f.iter().zip(&law) {
+            same_coefficients(a, b);
+        }
+    }
+    // the series form, written out: 9e6 (0.00186 s^2 + 1.06138 s + 33) / (0.000124 s^2 + s)
+    let pid = &factors(&model, 0)[2];
+    let want = [9e6 * 0.00186, 9e6 * (1.0 + 0.00186 * 33.0), 9e6 * 33.0];
+    for (x, y) in pid.numerator().coeffs().iter().zip(want) {
+        assert!((x - y).abs() <= 1e-12 * y, "{x} vs {y}");
+    }
+    for (x, y) in pid.denominator().coeffs().iter().zip([0.000124, 1.0, 0.0]) {
+        assert!((x - y).abs() <= 1e-15, "{x} vs {y}");
+    }
+    same_closed_loop(
+        &model,
+        &PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5),
+        &law,
+    );
+}
+
+/// examples/rotor/pinned_beam_printed_pid.toml: the same beam with the printed
+/// expanded H_PID `9e6 (0.00186 s^2 + 1.0041 s + 33.3)/(0.000124 s^2 + s)`; every
+/// closed-loop eigenvalue equals the fixture's with that law (1e-9 relative).
+#[test]
+fn sec_8_15_1_pinned_beam_printed_pid_file_reproduces_the_fixture() {
+    let model = example("pinned_beam_printed_pid.toml");
+    assert_eq!(model.rotor.shaft().len(), 60);
+    assert_eq!(model.rotor.shaft()[0].material, book_material());
+    let mut law = printed_interlacing_repair_0_5().unwrap();
+    law.push(printed_pid_expanded().unwrap());
+    for (a, b) in factors(&model, 0).iter().zip(&law) {
+        same_coefficients(a, b);
+    }
+    same_closed_loop(
+        &model,
+        &PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5),
+        &law,
+    );
 }
 
 /// The compressor-like example: two disks, two AMBs with PID control, stable at rest

@@ -3,17 +3,26 @@
 //! 45 cm, or at 40 cm), modal damping in each mode, the plant truncated to the rigid
 //! pivot mode plus five flexible modes per plane, and the controllers of 8.15.1-8.15.2.
 //!
-//! The text says 1 cm diameter, but its numbers fit a 1 inch (25.4 mm) beam: with 1 inch
-//! the second and sixth modes are at about 310 Hz and 3755 Hz, bracketed by the
-//! interlacing-repair pairs 280/320 Hz and 3500/3900 Hz; with 1 cm they would be at
-//! about 122 Hz and 1554 Hz. The diameter is a parameter ([`DIAMETER_MODELLED`] is the
-//! default, [`DIAMETER_PRINTED`] the printed value).
+//! The beam is the book's: Timoshenko elements (Cowper's shear coefficient from
+//! Poisson's ratio) of steel with `E = 2.06e11 Pa`, `rho = 7850 kg/m^3`, `nu = 0.3`
+//! ([`book_material`]), 60 elements of 1 cm. The text says 1 cm diameter, but its
+//! numbers fit a 1 inch (25.4 mm) beam: with 1 inch the second and sixth modes are at
+//! about 305 Hz and 3701 Hz, bracketed by the interlacing-repair pairs 280/320 Hz and
+//! 3500/3900 Hz; with 1 cm they would be at about 121 Hz and 1531 Hz. The diameter
+//! is a parameter ([`DIAMETER_MODELLED`] is the default, [`DIAMETER_PRINTED`] the
+//! printed value), and so is the material (ROSS's `steel` preset,
+//! `Material::steel()`, was the fixture's material before issue 12).
+//!
+//! Table 8.3's controller is the printed `H_ir` in series with the PID in series
+//! form `9e6 (0.00186 s + 1)(s + 33) / (s (0.000124 s + 1))` ([`table_8_3_pid`]);
+//! the text's sum form ([`printed_pid_sum`]) and its rounded expansion
+//! ([`printed_pid_expanded`]) are kept for comparison.
 
 use ambkit_lti::TransferFunction;
 
 use crate::closed_loop::{ClosedLoop, StructuralModel, assemble};
 use crate::components::{Actuator, Sensor};
-use crate::controller::{AxisController, pid_expanded, pid_sum, pole_zero_pair};
+use crate::controller::{AxisController, pid_expanded, pid_series, pid_sum, pole_zero_pair};
 use crate::element::NodeId;
 use crate::error::Result;
 use crate::lumped::Constraint;
@@ -34,6 +43,12 @@ pub const DIAMETER_PRINTED: f64 = 0.01;
 /// The diameter that fits the text's numbers: 1 inch.
 pub const DIAMETER_MODELLED: f64 = 0.0254;
 
+/// The book's beam material: steel with density 7850 kg/m^3, `E = 2.06e11 Pa` and
+/// Poisson's ratio 0.3 (`G = E / 2.6 = 7.923e10 Pa`).
+pub fn book_material() -> Material {
+    Material::from_poisson(7850.0, 2.06e11, 0.3)
+}
+
 /// The pinned-beam fixture.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PinnedBeam {
@@ -47,11 +62,13 @@ pub struct PinnedBeam {
     pub elements: usize,
     /// Retained modes per plane (rigid pivot mode plus five flexible: 6).
     pub modes: usize,
+    /// The beam material ([`book_material`] by default).
+    pub material: Material,
 }
 
 impl PinnedBeam {
     /// The beam of 8.15.1 with the given diameter, damping ratio and sensor position;
-    /// 60 elements, 6 retained modes per plane.
+    /// the book's material, 60 elements, 6 retained modes per plane.
     pub fn new(diameter: f64, damping: f64, sensor_position: f64) -> Self {
         Self {
             diameter,
@@ -59,16 +76,23 @@ impl PinnedBeam {
             sensor_position,
             elements: 60,
             modes: 6,
+            material: book_material(),
         }
     }
 
-    /// The finite-element beam (ROSS steel, Timoshenko elements) with the pin.
+    /// The same beam of another material.
+    pub fn with_material(self, material: Material) -> Self {
+        Self { material, ..self }
+    }
+
+    /// The finite-element beam (Timoshenko elements with Cowper's shear coefficient)
+    /// with the pin.
     pub fn rotor(&self) -> Result<Rotor> {
-        let steel = Material::steel();
+        let m = self.material;
         let le = LENGTH / self.elements as f64;
         let pin = (PIN / le).round() as usize;
         Rotor::builder()
-            .shaft((0..self.elements).map(|_| ShaftElement::new(le, 0.0, self.diameter, steel)))
+            .shaft((0..self.elements).map(|_| ShaftElement::new(le, 0.0, self.diameter, m)))
             .constraint(Constraint::pinned(NodeId(pin)))
             .build()
     }
@@ -152,6 +176,14 @@ pub fn printed_interlacing_repair_2_0() -> Result<Vec<TransferFunction>> {
 /// `H_PID` of 8.15.1 in its sum form `3e8/s + 9e6 (0.00186 s + 1)/(0.000124 s + 1)`.
 pub fn printed_pid_sum() -> Result<TransferFunction> {
     pid_sum(3e8, 9e6, 0.00186, 0.000124)
+}
+
+/// `H_PID` of Table 8.3 in series form
+/// `9e6 (0.00186 s + 1)(s + 33) / (s (0.000124 s + 1))`: the PD of 8.15.1 (pole-zero
+/// ratio 15) times the integrator `(s + 33)/s` with its zero at 33 rad/s (5.25 Hz, the
+/// text's "put it at 5 Hz").
+pub fn table_8_3_pid() -> Result<TransferFunction> {
+    pid_series(9e6, 0.00186, 33.0, 1.0 / 15.0)
 }
 
 /// `H_PID` of 8.15.1 in its expanded form

@@ -14,7 +14,7 @@ use ambkit_rotor::controller::{pade_delay, pd, pole_zero_pair};
 use ambkit_rotor::pinned_beam::{
     DIAMETER_MODELLED, DIAMETER_PRINTED, PinnedBeam, interlacing_repair,
     printed_interlacing_repair_0_5, printed_interlacing_repair_2_0, printed_pid_expanded,
-    printed_pid_sum,
+    printed_pid_sum, table_8_3_pid,
 };
 use ambkit_rotor::{
     Actuator, AxisController, IsoZone, Plane, RotorError, Sensor, assemble, iso_14839_zone,
@@ -728,4 +728,226 @@ fn spec_8_8_auto_frequency_response_is_accurate_on_a_stiff_closed_loop() {
             auto.method
         );
     }
+}
+
+// ---------------------------------------------------------------------------------
+// Issue 12 item 7: the book's beam (Timoshenko, 25.4 mm, E = 2.06e11 Pa, 7850 kg/m^3,
+// nu = 0.3, 60 elements) with Table 8.3's controller, tables pinned.
+
+/// Table 8.1 of the book's beam (regression: numbers written in from ambkit 0.1.0,
+/// 1e-6 relative on Hz, 1e-5 absolute on damping %): the x-plane plant from A.x to
+/// S.x, actuator 45 cm, sensor 50 cm, 0.5 % modal damping. Rows: the double pole of
+/// the rigid pivot mode at the origin (two real roots within 1e-2 Hz of it, rounding
+/// noise of a double zero), then by frequency. The pole/zero pattern
+/// P P Z Z P Z P Z P P Z is the text's Table 8.1 layout (its numbers are held out).
+#[test]
+fn spec_8_15_1_table_8_1_book_beam_poles_and_zeros_pinned() {
+    use ambkit_rotor::closed_loop::PoleZeroKind::{Pole, Zero};
+    use ambkit_rotor::closed_loop::PoleZeroRow;
+    let beam = PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5);
+    let t = pole_zero_table(
+        &beam.model().unwrap(),
+        &beam.actuator(),
+        &beam.sensor(),
+        Plane::Xz,
+    )
+    .unwrap();
+    let (origin, rest): (Vec<&PoleZeroRow>, Vec<&PoleZeroRow>) =
+        t.rows.iter().partition(|r| r.hz < 1e-2);
+    assert_eq!(origin.len(), 2, "{origin:?}");
+    assert!(origin.iter().all(|r| r.kind == Pole));
+    let want = [
+        (Pole, 305.033349, 0.500000),
+        (Zero, 313.662168, 0.515722),
+        (Zero, 746.668582, 0.426651),
+        (Pole, 835.487820, 0.500000),
+        (Zero, 1154.927678, 0.436762),
+        (Pole, 1364.039379, 0.500000),
+        (Zero, 2045.538473, 0.466302),
+        (Pole, 2321.339685, 0.500000),
+        (Pole, 3700.928359, 0.500000),
+        (Zero, 3858.077520, 0.512878),
+    ];
+    assert_eq!(rest.len(), want.len(), "{rest:?}");
+    for (r, (kind, hz, zeta)) in rest.iter().zip(want) {
+        assert_eq!(r.kind, kind, "{r:?}");
+        assert!((r.hz - hz).abs() <= 1e-6 * hz, "{} Hz vs {hz}", r.hz);
+        assert!(
+            (r.damping_percent - zeta).abs() <= 1e-5,
+            "{} % vs {zeta}",
+            r.damping_percent
+        );
+    }
+    let v: Vec<(usize, f64)> = t.violations.iter().map(|v| (v.mode, v.hz)).collect();
+    assert_eq!(v.len(), 2);
+    assert_eq!((v[0].0, v[1].0), (2, 6));
+    assert!((v[0].1 - 305.033349).abs() <= 1e-6 * 305.0);
+    assert!((v[1].1 - 3700.928359).abs() <= 1e-6 * 3700.0);
+}
+
+/// The closed-loop EIGS table (Table 8.3 layout) of `law` on the book's beam, one
+/// plane: every entry comes twice (identical x and y planes); returns the real
+/// exponents and the complex rows `(real, imaginary, log dec, Hz)` of one plane.
+fn one_plane_eigs(law: &[ambkit_lti::TransferFunction]) -> (Vec<f64>, Vec<[f64; 4]>) {
+    let beam = PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5);
+    let t = beam.closed_loop(law).unwrap().eigen_table().unwrap();
+    assert!(t.stable);
+    assert_eq!((t.real.len(), t.complex.len()), (4, 16));
+    let real: Vec<f64> = t
+        .real
+        .chunks(2)
+        .map(|p| {
+            assert!((p[0].exponent - p[1].exponent).abs() <= 1e-8 * p[0].exponent.abs());
+            p[0].exponent
+        })
+        .collect();
+    let complex: Vec<[f64; 4]> = t
+        .complex
+        .chunks(2)
+        .map(|p| {
+            assert!((p[0].frequency - p[1].frequency).abs() <= 1e-8 * p[0].frequency);
+            [p[0].real, p[0].imaginary, p[0].log_dec, p[0].frequency]
+        })
+        .collect();
+    (real, complex)
+}
+
+/// Table 8.3 of the book's beam and controller (printed H_ir, H_PID in series form
+/// `9e6 (0.00186 s + 1)(s + 33)/(s (0.000124 s + 1))`), regression: 1e-6 relative on
+/// every entry (numbers written in from ambkit 0.1.0). Two real eigenvalues and
+/// eight complex pairs per plane, as the text's table (its numbers are held out).
+#[test]
+fn spec_8_15_1_table_8_3_book_beam_closed_loop_eigs_pinned() {
+    let mut law = printed_interlacing_repair_0_5().unwrap();
+    law.push(table_8_3_pid().unwrap());
+    let (real, complex) = one_plane_eigs(&law);
+    let want_real = [-32.9949442, -559.207388];
+    let want_complex = [
+        [-24.0299123, 1749.80154, 0.0862865809, 278.489564],
+        [-11.3998604, 1970.28660, 0.0363538153, 313.580852],
+        [-200.874271, 4601.58159, 0.274281841, 732.364456],
+        [-378.902274, 6948.99583, 0.342598163, 1105.96704],
+        [-771.021395, 11857.9299, 0.408542665, 1887.24817],
+        [-1538.74715, 18523.3417, 0.521948667, 2948.08139],
+        [-293.487806, 23976.7406, 0.0769094642, 3816.01679],
+        [-851.859013, 25653.3381, 0.208642946, 4082.85556],
+    ];
+    for (x, y) in real.iter().zip(want_real) {
+        assert!((x - y).abs() <= 1e-6 * y.abs(), "real {x} vs {y}");
+    }
+    assert_eq!(complex.len(), want_complex.len());
+    for (row, want) in complex.iter().zip(want_complex) {
+        for (x, y) in row.iter().zip(want) {
+            assert!((x - y).abs() <= 1e-6 * y.abs(), "{row:?} vs {want:?}");
+        }
+        // log dec = -2 pi sigma / omega_d, Hz = omega_d / 2 pi
+        assert!((row[2] + 2.0 * std::f64::consts::PI * row[0] / row[1]).abs() <= 1e-12);
+        assert!((row[3] - row[1] / (2.0 * std::f64::consts::PI)).abs() <= 1e-9 * row[3]);
+    }
+}
+
+/// Errata 36 (extended by issue 12): the three forms of H_PID on the book's beam.
+/// The printed expansion `9e6 (0.00186 s^2 + 1.0041 s + 33.3)/(0.000124 s^2 + s)`
+/// rounds the sum form (s^1 coefficient 1.0041333, s^0 33.333): the two give the same
+/// closed loop to 0.1 % (real roots -35.528 and -523.55 against -35.492 and
+/// -523.57 1/s; the flexible pairs to 1e-5). Table 8.3's series form has the s^1
+/// coefficient 1 + 33 x 0.00186 = 1.06138 and s^0 33: its real roots -32.995 and
+/// -559.21 1/s are 7.0 % and 6.8 % from the printed expansion's, while every flexible
+/// pair stays within 0.04 % in frequency and 1 % in real part. Roots asserted to 1e-4
+/// relative.
+#[test]
+fn errata_36_pid_forms_move_the_real_closed_loop_roots() {
+    let with = |pid: ambkit_lti::TransferFunction| {
+        let mut law = printed_interlacing_repair_0_5().unwrap();
+        law.push(pid);
+        one_plane_eigs(&law)
+    };
+    let (series_r, series_c) = with(table_8_3_pid().unwrap());
+    let (expanded_r, expanded_c) = with(printed_pid_expanded().unwrap());
+    let (sum_r, sum_c) = with(printed_pid_sum().unwrap());
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    for (x, y) in [
+        (series_r[0], -32.9949442),
+        (series_r[1], -559.207388),
+        (expanded_r[0], -35.4915264),
+        (expanded_r[1], -523.570309),
+        (sum_r[0], -35.5283734),
+        (sum_r[1], -523.551561),
+    ] {
+        assert!(rel(x, y) <= 1e-4, "{x} vs {y}");
+    }
+    assert!((rel(series_r[0], expanded_r[0]) - 0.0703).abs() < 1e-3);
+    assert!((rel(series_r[1], expanded_r[1]) - 0.0681).abs() < 1e-3);
+    assert!(rel(sum_r[0], expanded_r[0]) < 1.1e-3 && rel(sum_r[1], expanded_r[1]) < 1e-4);
+    for ((s, e), m) in series_c.iter().zip(&expanded_c).zip(&sum_c) {
+        assert!(rel(s[3], e[3]) < 4e-4, "{s:?} vs {e:?}");
+        assert!(rel(s[0], e[0]) < 1e-2, "{s:?} vs {e:?}");
+        assert!(
+            rel(m[3], e[3]) < 1e-5 && rel(m[0], e[0]) < 1e-5,
+            "{m:?} vs {e:?}"
+        );
+    }
+    // the coefficients themselves
+    let series = table_8_3_pid().unwrap();
+    let n = series.numerator().coeffs();
+    assert!((n[1] / 9e6 - 1.06138).abs() < 1e-12 && (n[2] / 9e6 - 33.0).abs() < 1e-12);
+    let sum = printed_pid_sum().unwrap();
+    let m = sum.numerator().coeffs();
+    assert!((m[1] / 9e6 - (1.0 + 3e8 * 0.000124 / 9e6)).abs() < 1e-12);
+    assert!((m[2] / 9e6 - 3e8 / 9e6).abs() < 1e-12);
+}
+
+/// The fixture before issue 12 (ROSS's `steel` preset, 7810 kg/m^3, E = 211 GPa,
+/// G = 81.2 GPa) against the book's steel: the planar modes 0, 309.50, 847.73,
+/// 1384.04, 2355.38, 3755.23 Hz become 0, 305.03, 835.49, 1364.04, 2321.34,
+/// 3700.93 Hz (1e-6 relative), both bracketed by the repair pairs; at the printed
+/// 1 cm the book's beam has 120.58 and 1531.34 Hz for modes 2 and 6 (errata 34).
+#[test]
+fn errata_34_book_steel_against_the_old_preset() {
+    let hz = |beam: PinnedBeam| -> Vec<f64> {
+        let m = beam.model().unwrap();
+        let f = m.modal_frequencies.unwrap();
+        f[..6]
+            .iter()
+            .map(|w| w / (2.0 * std::f64::consts::PI))
+            .collect()
+    };
+    let book = PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5);
+    assert_eq!(book.material, ambkit_rotor::pinned_beam::book_material());
+    let old = book.with_material(ambkit_rotor::Material::steel());
+    for (got, want) in [
+        (
+            hz(book),
+            [
+                305.033349,
+                835.487820,
+                1364.039379,
+                2321.339685,
+                3700.928359,
+            ],
+        ),
+        (
+            hz(old),
+            [
+                309.502915,
+                847.732235,
+                1384.038033,
+                2355.384760,
+                3755.228601,
+            ],
+        ),
+    ] {
+        assert!(got[0].abs() < 1e-2, "rigid pivot mode {}", got[0]);
+        for (x, y) in got[1..].iter().zip(want) {
+            assert!((x - y).abs() <= 1e-6 * y, "{x} vs {y}");
+        }
+    }
+    let small = hz(PinnedBeam {
+        diameter: DIAMETER_PRINTED,
+        ..book
+    });
+    assert!(
+        (small[1] - 120.576).abs() < 1e-3 && (small[5] - 1531.34).abs() < 1e-2,
+        "{small:?}"
+    );
 }
