@@ -134,7 +134,7 @@ fn design_coils_bad_inputs_name_the_key() {
         (
             "copper_factor = 0.5",
             "copper_factr = 0.5",
-            "coil_sizing.copper_factr",
+            "`copper_factr` in [coil_sizing]",
         ),
         (
             "selection_law = \"six-pole\"",
