@@ -121,6 +121,10 @@ pub struct ActuatorCapacityArgs {
     /// point); limiting: every coil current free (spec 2.12.1).
     #[arg(long, value_enum, default_value_t = CapacityModeArg::Limiting)]
     pub mode: CapacityModeArg,
+    /// Limiting mode: independent coils, or horseshoe pairs (coils 2m and 2m+1 in reverse
+    /// series, spec fig 2.14).
+    #[arg(long, value_enum, default_value_t = CoilsArg::Independent)]
+    pub coils: CoilsArg,
     /// Saturation flux density B_sat: tesla, or with a unit ("1200 mT").
     #[arg(long, default_value = "1.2 T")]
     pub saturation: String,
@@ -139,6 +143,15 @@ pub enum CapacityModeArg {
     CurrentLaw,
     /// Limiting performance: gap flux densities free except for conservation.
     Limiting,
+}
+
+/// Coil arrangements of `actuator capacity --mode limiting`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CoilsArg {
+    /// Every coil current free.
+    Independent,
+    /// Coils 2m and 2m+1 carry equal and opposite currents.
+    Horseshoe,
 }
 
 /// `ambkit capacity <verb>`.
@@ -549,6 +562,7 @@ pub fn files(command: &Command) -> (Vec<NamedFile>, Vec<NamedFile>) {
         Command::Capacity { .. } => (vec![], vec![]),
         Command::Design { command } => match command {
             DesignCommand::Size(a) => (file(&a.file), vec![]),
+            DesignCommand::Coils(a) => (file(&a.file), vec![]),
             DesignCommand::Search(a) => (file(&a.file), plot(&a.plot)),
         },
         Command::Report(a) => (

@@ -10,17 +10,18 @@
 //!
 //! # How α(n) is computed
 //!
-//! For a direction `v` the support value
-//! `h(v) = max_b ½ Σ b_k² cos(θ_k − ψ_v)` is an exactly solvable problem: poles with
-//! `cos > 0` sit at `±1` except the weakest one (a convex function on a box slice peaks at
-//! a vertex), poles with `cos < 0` absorb the flux imbalance by water-filling (least
-//! `Σ |cos| b²`), poles with `cos = 0` absorb it for free. `h` is sampled and refined by
-//! golden-section search over `ψ` in one symmetry sector. Because `f̄(u) <= h(u)`, the
-//! minimum of `h` bounds `α` from above, and it equals `α` when the maximising flux
-//! pattern at the minimising direction produces a force along that direction; the
-//! result reports that alignment residual so a caller can see the certificate.
-//! For the stators of the text (6 and 8 poles, the 8-pole horseshoe, 12 poles) the
-//! residual is zero and the values match 2.12.1 (0.866, 1.207, 0.9239, 1.866).
+//! By the general capacity solver of `ambkit-magnetics` (a certified branch and bound,
+//! see `ambkit_magnetics::capacity`) on the stator's magnetic network, at limiting
+//! performance with free or horseshoe-coupled coils: one problem, the same numbers as
+//! `ambkit actuator capacity` on that stator. The worst direction is searched over the
+//! fundamental domain of the stator's symmetry group: the dihedral group of the `n`
+//! poles, domain `[0, π/n]` from pole 0 to the bisector, for independent coils; the
+//! dihedral group of the `n/2` pairs, domain `[π/n, 3π/n]` from the bisector of pair 0
+//! to the line between pairs 0 and 1, for horseshoe pairs (a domain that misses the
+//! between-pairs line misses the worst direction of 12- and 20-pole horseshoe stators).
+//! A grid of that domain is refined by continuous minimization of the certified
+//! capacity; the result carries the certificate, so a value that is only a bound is
+//! never reported as the capacity.
 //!
 //! # Pole-face area
 //!
@@ -33,8 +34,15 @@
 //! whole projected journal); with `sin` it tends to `f_i/2`, and the worked example's
 //! `f_c = 0.364` (12 legs, `f_i = 0.75`) is reproduced.
 //!
-//! Complexity: `O(n² log n)` per support value, a few hundred support values per `α`.
+//! Complexity: about seventy certified directions per `α`, each one relaxation for the
+//! stators whose dual is tight and tens to hundreds of branch-and-bound boxes otherwise.
 
+use ambkit_magnetics::MU0;
+use ambkit_magnetics::builders::{HeteropolarParams, heteropolar};
+use ambkit_magnetics::capacity::{
+    CapacityMode, CapacityOptions, CapacityProblem, Certificate, horseshoe_pairs,
+};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -59,6 +67,12 @@ pub struct CapacityFactor {
     pub arrangement: CoilArrangement,
     /// `α`: worst-direction capacity in units of `A_g B_sat² / μ0`.
     pub alpha: f64,
+    /// Upper bound on `α` that certifies it (equal to `alpha` within the solver's
+    /// tolerance when `proven`).
+    pub bound: f64,
+    /// Whether `alpha` is proven optimal (by duality or branch and bound); when false it
+    /// is the best pattern found and the true value lies in `[alpha, bound]`.
+    pub proven: bool,
     /// Worst load direction, rad, measured from pole 0 (pole `k` at `2πk/n`).
     pub worst_direction: f64,
     /// Normalized gap flux densities `B_k/B_sat` of the optimal pattern at the worst direction.
@@ -67,220 +81,48 @@ pub struct CapacityFactor {
     pub alignment_residual: f64,
 }
 
-/// Support value and maximising flux pattern for `(n, ψ)`.
-type SupportFn = fn(usize, f64) -> (f64, Vec<f64>);
-
-fn pole_angle(n: usize, k: usize) -> f64 {
-    2.0 * PI * k as f64 / n as f64
-}
-
-/// Least `Σ |a_k| b_k² / 2` with `Σ b_k = r`, `|b_k| <= 1`, over poles with `a_k <= 0`.
-/// Returns the cost and the `b` values (same order as `weights`), `None` if infeasible.
-fn absorb(r: f64, weights: &[f64], n_free: usize) -> Option<(f64, Vec<f64>, f64)> {
-    let sign = if r < 0.0 { -1.0 } else { 1.0 };
-    let mut rest = r.abs();
-    let free_share = rest.min(n_free as f64);
-    rest -= free_share;
-    let free_each = if n_free > 0 {
-        sign * free_share / n_free as f64
-    } else {
-        0.0
-    };
-    if rest <= 1e-15 {
-        return Some((0.0, vec![0.0; weights.len()], free_each));
-    }
-    if rest > weights.len() as f64 + 1e-12 {
-        return None;
-    }
-    let mut order: Vec<usize> = (0..weights.len()).collect();
-    order.sort_by(|&i, &j| weights[i].total_cmp(&weights[j]));
-    for clamped in 0..=order.len() {
-        let remaining = rest - clamped as f64;
-        let tail = &order[clamped..];
-        if tail.is_empty() {
-            if remaining.abs() > 1e-12 {
-                return None;
-            }
-            let mut b = vec![0.0; weights.len()];
-            let mut cost = 0.0;
-            for &i in &order {
-                b[i] = sign;
-                cost += weights[i] / 2.0;
-            }
-            return Some((cost, b, free_each));
-        }
-        let inv: f64 = tail.iter().map(|&i| 1.0 / weights[i]).sum();
-        let lambda = remaining / inv;
-        if lambda / weights[tail[0]] <= 1.0 + 1e-12 {
-            let mut b = vec![0.0; weights.len()];
-            let mut cost = 0.0;
-            for &i in &order[..clamped] {
-                b[i] = sign;
-                cost += weights[i] / 2.0;
-            }
-            for &i in tail {
-                let v = lambda / weights[i];
-                b[i] = sign * v;
-                cost += weights[i] * v * v / 2.0;
-            }
-            return Some((cost, b, free_each));
-        }
-    }
-    None
-}
-
-/// Golden-section maximisation of `f` on `[lo, hi]`.
-fn golden_max(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> (f64, f64) {
-    let g = (5.0_f64.sqrt() - 1.0) / 2.0;
-    let mut x1 = hi - g * (hi - lo);
-    let mut x2 = lo + g * (hi - lo);
-    let mut f1 = f(x1);
-    let mut f2 = f(x2);
-    for _ in 0..120 {
-        if f1 < f2 {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + g * (hi - lo);
-            f2 = f(x2);
-        } else {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - g * (hi - lo);
-            f1 = f(x1);
-        }
-        if hi - lo < 1e-14 {
-            break;
-        }
-    }
-    let x = 0.5 * (lo + hi);
-    (x, f(x))
-}
-
-/// Samples `f` on `[lo, hi]` and refines the best sample by golden section.
-fn maximize_1d(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, samples: usize) -> (f64, f64) {
-    let step = (hi - lo) / samples as f64;
-    let mut best = (lo, f(lo));
-    for i in 1..=samples {
-        let x = lo + step * i as f64;
-        let v = f(x);
-        if v > best.1 {
-            best = (x, v);
-        }
-    }
-    let a = (best.0 - step).max(lo);
-    let b = (best.0 + step).min(hi);
-    let refined = golden_max(f, a, b);
-    if refined.1 > best.1 { refined } else { best }
-}
-
-/// Support value and maximising pattern, independent coils.
-fn support_independent(n: usize, psi: f64) -> (f64, Vec<f64>) {
-    let a: Vec<f64> = (0..n).map(|k| (pole_angle(n, k) - psi).cos()).collect();
-    let tol = 1e-12;
-    let mut pos: Vec<usize> = (0..n).filter(|&k| a[k] > tol).collect();
-    pos.sort_by(|&i, &j| a[i].total_cmp(&a[j]));
-    let neg: Vec<usize> = (0..n).filter(|&k| a[k] < -tol).collect();
-    let zero: Vec<usize> = (0..n).filter(|&k| a[k].abs() <= tol).collect();
-    let w: Vec<f64> = neg.iter().map(|&k| -a[k]).collect();
-    let mut b = vec![0.0; n];
-    if pos.is_empty() {
-        return (0.0, b);
-    }
-    let a_sum: f64 = pos.iter().map(|&k| a[k]).sum();
-    let aj = a[pos[0]];
-    let p = pos.len();
-    let mut best: Option<(f64, usize, f64)> = None;
-    for m in 0..p {
-        let d = m as f64 - (p - 1 - m) as f64;
-        let obj = |t: f64| -> f64 {
-            match absorb(-(d + t), &w, zero.len()) {
-                Some((cost, _, _)) => (a_sum - aj) / 2.0 + aj * t * t / 2.0 - cost,
-                None => f64::NEG_INFINITY,
-            }
-        };
-        let (t, v) = maximize_1d(&obj, -1.0, 1.0, 200);
-        if best.is_none_or(|(bv, _, _)| v > bv) {
-            best = Some((v, m, t));
-        }
-    }
-    let Some((value, m, t)) = best else {
-        return (0.0, b);
-    };
-    b[pos[0]] = t;
-    for (idx, &k) in pos[1..].iter().enumerate() {
-        b[k] = if idx < m { 1.0 } else { -1.0 };
-    }
-    let d = m as f64 - (p - 1 - m) as f64;
-    if let Some((_, bn, free_each)) = absorb(-(d + t), &w, zero.len()) {
-        for (i, &k) in neg.iter().enumerate() {
-            b[k] = bn[i];
-        }
-        for &k in &zero {
-            b[k] = free_each;
-        }
-    }
-    (value, b)
-}
-
-/// Support value and maximising pattern, horseshoe-paired coils.
-fn support_horseshoe(n: usize, psi: f64) -> (f64, Vec<f64>) {
-    let mut b = vec![0.0; n];
-    let mut value = 0.0;
-    for m in 0..n / 2 {
-        let c = (pole_angle(n, 2 * m) - psi).cos() + (pole_angle(n, 2 * m + 1) - psi).cos();
-        if c > 1e-12 {
-            value += c / 2.0;
-            b[2 * m] = 1.0;
-            b[2 * m + 1] = -1.0;
-        }
-    }
-    (value, b)
-}
-
-fn force_of(n: usize, b: &[f64]) -> (f64, f64) {
-    let mut fx = 0.0;
-    let mut fy = 0.0;
-    for (k, bk) in b.iter().enumerate() {
-        let th = pole_angle(n, k);
-        fx += 0.5 * bk * bk * th.cos();
-        fy += 0.5 * bk * bk * th.sin();
-    }
-    (fx, fy)
-}
+/// Grid points of the symmetry domain before the continuous refinement.
+const DOMAIN_SAMPLES: usize = 9;
 
 /// The capacity factor `α(n)` (worst-direction limiting capacity over `A_g B_sat²/μ0`).
 ///
 /// `n_poles` must be at least 3 (independent) or an even number at least 4 (horseshoe).
 pub fn capacity_factor(n_poles: usize, arrangement: CoilArrangement) -> Result<CapacityFactor> {
-    let (sector, support): (f64, SupportFn) = match arrangement {
+    let n = n_poles as f64;
+    let (from, to) = match arrangement {
         CoilArrangement::Independent => {
             if n_poles < 3 {
                 return Err(DesignError::InvalidParameter {
                     field: "n_poles",
-                    value: n_poles as f64,
+                    value: n,
                     valid: "at least 3 poles for independent coils",
                 });
             }
-            (PI / n_poles as f64, support_independent)
+            (0.0, PI / n)
         }
         CoilArrangement::HorseshoePaired => {
             if n_poles < 4 || n_poles % 2 != 0 {
                 return Err(DesignError::InvalidParameter {
                     field: "n_poles",
-                    value: n_poles as f64,
+                    value: n,
                     valid: "an even number of poles, at least 4, for horseshoe pairs",
                 });
             }
-            (2.0 * PI / n_poles as f64, support_horseshoe)
+            (PI / n, 3.0 * PI / n)
         }
     };
-    let neg = |psi: f64| -support(n_poles, psi).0;
-    let (psi, _) = maximize_1d(&neg, 0.0, sector, 240);
-    let (alpha, flux_pattern) = support(n_poles, psi);
-    let (fx, fy) = force_of(n_poles, &flux_pattern);
+    // Any gap, area and turns: α is the capacity in units of A_g B_sat² / μ0.
+    let stator = heteropolar(&HeteropolarParams::symmetric(n_poles, 0.0, 1e-3, 1e-4, 1.0))?;
+    let mut options = CapacityOptions::new(CapacityMode::Limiting, 1.0);
+    if arrangement == CoilArrangement::HorseshoePaired {
+        options.coil_coupling = Some(horseshoe_pairs(n_poles)?);
+    }
+    let problem = CapacityProblem::new(&stator.network, None, &options)?;
+    let worst = problem.worst_between(from, to, DOMAIN_SAMPLES)?;
+    let unit = 1e-4 / MU0;
+    let (fx, fy) = (worst.force[0], worst.force[1]);
     let norm = fx.hypot(fy);
+    let psi = worst.direction;
     let alignment_residual = if norm > 0.0 {
         (fx * psi.sin() - fy * psi.cos()).abs() / norm
     } else {
@@ -289,9 +131,11 @@ pub fn capacity_factor(n_poles: usize, arrangement: CoilArrangement) -> Result<C
     Ok(CapacityFactor {
         n_poles,
         arrangement,
-        alpha,
+        alpha: worst.capacity / unit,
+        bound: worst.bound / unit,
+        proven: worst.certificate != Certificate::Unproven,
         worst_direction: psi,
-        flux_pattern,
+        flux_pattern: worst.flux_density,
         alignment_residual,
     })
 }
@@ -346,6 +190,9 @@ pub struct SpecificCapacityRow {
     /// `f_c` per (arrangement, iron ratio) column; `None` where the arrangement does not
     /// exist for this number of legs (odd `n` cannot be horseshoe-paired).
     pub values: Vec<Option<f64>>,
+    /// Per column, whether the value is proven optimal ([`CapacityFactor::proven`]);
+    /// false marks a best pattern found whose bound did not close.
+    pub proven: Vec<bool>,
 }
 
 /// A table of specific capacities like spec Table 2.3.
@@ -372,23 +219,46 @@ pub fn specific_capacity_table(
         .iter()
         .flat_map(|&a| iron_ratios.iter().map(move |&f| (a, f)))
         .collect();
+    // One certified α per (legs, arrangement), in parallel over the rows.
+    let factors = legs
+        .par_iter()
+        .map(|&n| {
+            arrangements
+                .iter()
+                .map(|&arr| {
+                    let applicable = match arr {
+                        CoilArrangement::Independent => n >= 3,
+                        CoilArrangement::HorseshoePaired => n >= 6 && n % 2 == 0,
+                    };
+                    applicable.then(|| capacity_factor(n, arr)).transpose()
+                })
+                .collect::<Result<Vec<_>>>()
+        })
+        .collect::<Result<Vec<_>>>()?;
     let mut rows = Vec::with_capacity(legs.len() + 1);
-    for &n in legs {
+    for (&n, row) in legs.iter().zip(&factors) {
         let mut values = Vec::with_capacity(columns.len());
+        let mut proven = Vec::with_capacity(columns.len());
         for &(arr, f) in &columns {
-            let applicable = match arr {
-                CoilArrangement::Independent => n >= 3,
-                CoilArrangement::HorseshoePaired => n >= 6 && n % 2 == 0,
-            };
-            values.push(if applicable {
-                Some(specific_capacity(n, f, arr)?)
-            } else {
-                None
-            });
+            let factor = arrangements
+                .iter()
+                .position(|&a| a == arr)
+                .and_then(|i| row[i].as_ref());
+            match factor {
+                Some(c) => {
+                    values.push(Some(c.alpha * pole_area_ratio(n, f)?));
+                    proven.push(c.proven);
+                }
+                None => {
+                    values.push(None);
+                    proven.push(true);
+                }
+            }
         }
         rows.push(SpecificCapacityRow {
             n_poles: Some(n),
             values,
+            proven,
         });
     }
     let mut values = Vec::with_capacity(columns.len());
@@ -397,6 +267,7 @@ pub fn specific_capacity_table(
     }
     rows.push(SpecificCapacityRow {
         n_poles: None,
+        proven: vec![true; values.len()],
         values,
     });
     Ok(SpecificCapacityTable { columns, rows })

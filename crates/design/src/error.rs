@@ -63,6 +63,9 @@ pub enum DesignError {
         /// The largest allowed biasing ratio.
         max_bias_ratio: f64,
     },
+    /// The magnetic analysis of a stator failed (e.g. its load capacity).
+    #[error(transparent)]
+    Magnetics(#[from] ambkit_magnetics::MagneticsError),
     /// A geometric construction has no solution.
     #[error("{what}")]
     Infeasible {

@@ -11,7 +11,7 @@
 //! [`Objective`], Pareto fronts).
 //! All quantities are SI; errors are [`DesignError`] values naming the field and range.
 //!
-//! Depends only on `ambkit-magnetics` (for `MU0`); it must not depend on the model
+//! Depends only on `ambkit-magnetics` (for `MU0` and the load-capacity solver); it must not depend on the model
 //! files, report, CLI, or any I/O crate, and it never prints or reads files.
 
 #![deny(missing_docs)]

@@ -6,7 +6,7 @@ use ambkit_magnetics::CurrentSelection;
 use ambkit_magnetics::capacity::{CapacityMode, CapacityOptions, CapacityProblem, Certificate};
 use serde::Serialize;
 
-use crate::args::{ActuatorCapacityArgs, CapacityModeArg};
+use crate::args::{ActuatorCapacityArgs, CapacityModeArg, CoilsArg};
 use crate::error::CliError;
 use crate::output::{print, print_json, write_file};
 
@@ -89,10 +89,16 @@ fn method_summary(polar: &ambkit_magnetics::capacity::PolarCapacity) -> String {
 pub fn polar_capacity(
     model: &ambkit_model::ActuatorModel,
     mode: CapacityMode,
+    horseshoe: bool,
     saturation: f64,
     directions: usize,
 ) -> Result<ambkit_magnetics::capacity::PolarCapacity, CliError> {
     let mut options = CapacityOptions::new(mode, saturation);
+    if horseshoe {
+        options.coil_coupling = Some(ambkit_magnetics::capacity::horseshoe_pairs(
+            model.network.coils().len(),
+        )?);
+    }
     let selection = CurrentSelection::new(model.selection.clone(), model.controls.clone())?;
     if mode == CapacityMode::CurrentLaw
         && let Some(b) = model.bias
@@ -120,7 +126,7 @@ pub fn report_section(
         (CapacityMode::Limiting, "limiting"),
         (CapacityMode::CurrentLaw, "current-law"),
     ] {
-        let polar = polar_capacity(model, mode, saturation, directions)?;
+        let polar = polar_capacity(model, mode, false, saturation, directions)?;
         let alpha = polar
             .alpha
             .map(|a| format!(" (alpha = {a:.4} A_g B_sat^2/mu0)"))
@@ -172,7 +178,14 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
         CapacityModeArg::CurrentLaw => CapacityMode::CurrentLaw,
         CapacityModeArg::Limiting => CapacityMode::Limiting,
     };
-    let polar = polar_capacity(&model, mode, saturation, args.directions)?;
+    let horseshoe = args.coils == CoilsArg::Horseshoe;
+    if horseshoe && mode != CapacityMode::Limiting {
+        return Err(CliError::argument(
+            "--coils horseshoe applies to --mode limiting only".to_string(),
+            "drop --coils, or use --mode limiting (the current-law mode uses the file's law)",
+        ));
+    }
+    let polar = polar_capacity(&model, mode, horseshoe, saturation, args.directions)?;
     let name = model.display_name();
     let method = method_summary(&polar);
     let mode_name = match mode {

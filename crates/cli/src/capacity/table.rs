@@ -15,6 +15,9 @@ struct Row {
     iron_ratio: f64,
     alpha: Option<f64>,
     specific_capacity: f64,
+    /// Proven optimal (dual-tight or branch and bound); false: the best pattern found,
+    /// whose bound did not close.
+    proven: bool,
 }
 
 #[derive(Serialize)]
@@ -72,7 +75,7 @@ pub fn run(args: &CapacityTableArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::argument(e.to_string(), "check --legs, --iron-ratio and --coils"))?;
     let mut rows = Vec::new();
     for row in &table.rows {
-        for (&(arr, f), v) in table.columns.iter().zip(&row.values) {
+        for ((&(arr, f), v), &proven) in table.columns.iter().zip(&row.values).zip(&row.proven) {
             let Some(fc) = *v else { continue };
             let alpha = match row.n_poles {
                 Some(n) => ambkit_design::pole_area_ratio(n, f)
@@ -86,6 +89,7 @@ pub fn run(args: &CapacityTableArgs) -> Result<(), CliError> {
                 iron_ratio: f,
                 alpha,
                 specific_capacity: fc,
+                proven,
             });
         }
     }
@@ -109,10 +113,20 @@ pub fn run(args: &CapacityTableArgs) -> Result<(), CliError> {
         let mut cells = vec![ambkit_report::Cell::from(
             row.n_poles.map_or("inf".to_string(), |n| n.to_string()),
         )];
-        for v in &row.values {
-            cells.push(v.map_or(ambkit_report::Cell::from("-"), ambkit_report::Cell::from));
+        for (v, &proven) in row.values.iter().zip(&row.proven) {
+            cells.push(match v {
+                None => ambkit_report::Cell::from("-"),
+                Some(v) if proven => ambkit_report::Cell::from(*v),
+                Some(v) => ambkit_report::Cell::from(format!(">= {v:.3} (unproven)")),
+            });
         }
         t.push_row(cells)?;
     }
-    print(&t.to_text())
+    let mut text = t.to_text();
+    text.push_str(
+        "\nEvery value is the certified worst-direction capacity of the stator's magnetic network \
+         (the same solver as `ambkit actuator capacity`); \"(unproven)\" would mark a best \
+         pattern whose bound did not close.\n",
+    );
+    print(&text)
 }

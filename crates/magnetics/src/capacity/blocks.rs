@@ -40,6 +40,10 @@ pub(super) struct Blocks {
     pub(super) k: usize,
     /// `(VᵀV)⁻¹ Vᵀ` (r × q, row-major): block values to `z`.
     to_z: Vec<f64>,
+    /// The block directions `V` (q × r, row-major): `ζ = V z`.
+    reps: Vec<f64>,
+    /// Number of free flux directions `r`.
+    r: usize,
     /// False when a constant branch or an empty block interval leaves no feasible point.
     pub(super) feasible: bool,
     /// True when the problem is invariant under `ζ → −ζ` (no offset flux: every linear
@@ -170,9 +174,75 @@ impl Blocks {
             e,
             k,
             to_z,
+            reps: reps.iter().flatten().copied().collect(),
+            r,
             feasible,
             symmetric,
         })
+    }
+
+    /// Number of free flux directions `r` (the controls' dimension).
+    pub(super) fn free(&self) -> usize {
+        self.r
+    }
+
+    /// The controls `z = (VᵀV)⁻¹ Vᵀ ζ` of block values `zeta`.
+    pub(super) fn controls(&self, zeta: &[f64]) -> Vec<f64> {
+        let q = self.q();
+        (0..self.r)
+            .map(|a| (0..q).map(|j| self.to_z[a * q + j] * zeta[j]).sum())
+            .collect()
+    }
+
+    /// A box of controls holding every reachable pattern: interval arithmetic of
+    /// `z = (VᵀV)⁻¹ Vᵀ ζ` over the block intervals.
+    pub(super) fn control_box(&self) -> (Vec<f64>, Vec<f64>) {
+        let q = self.q();
+        (0..self.r)
+            .map(|a| {
+                (0..q).fold((0.0, 0.0), |(l, h), j| {
+                    let c = self.to_z[a * q + j];
+                    let (x, y) = (c * self.lo[j], c * self.hi[j]);
+                    (l + x.min(y), h + x.max(y))
+                })
+            })
+            .unzip()
+    }
+
+    /// The block intervals of the control box `[zlo, zhi]` (interval arithmetic of
+    /// `ζ = V z`), intersected with `[lo, hi]`; `None` when one is empty.
+    pub(super) fn intervals_of(
+        &self,
+        zlo: &[f64],
+        zhi: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+    ) -> Option<(Vec<f64>, Vec<f64>)> {
+        let q = self.q();
+        let r = self.r;
+        let mut out_lo = Vec::with_capacity(q);
+        let mut out_hi = Vec::with_capacity(q);
+        for j in 0..q {
+            let (mut l, mut h) = (0.0, 0.0);
+            for a in 0..r {
+                let v = self.reps[j * r + a];
+                let (x, y) = (v * zlo[a], v * zhi[a]);
+                l += x.min(y);
+                h += x.max(y);
+            }
+            let (l, h) = (l.max(lo[j]), h.min(hi[j]));
+            if l > h {
+                return None;
+            }
+            out_lo.push(l);
+            out_hi.push(h);
+        }
+        Some((out_lo, out_hi))
+    }
+
+    /// `|v_ja|`: how much control `a` moves block `j`.
+    pub(super) fn sensitivity(&self, j: usize, a: usize) -> f64 {
+        self.reps[j * self.r + a].abs()
     }
 
     /// Number of blocks `q`.

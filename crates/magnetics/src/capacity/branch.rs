@@ -42,9 +42,17 @@ const MIN_SPLIT: f64 = 1e-9;
 #[derive(Debug)]
 struct Node {
     bound: f64,
+    region: Region,
+    relaxed: Relaxed,
+}
+
+/// A node's box: block intervals, and in control branching the box of controls they
+/// come from.
+#[derive(Debug, Clone)]
+struct Region {
     lo: Vec<f64>,
     hi: Vec<f64>,
-    relaxed: Relaxed,
+    controls: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl PartialEq for Node {
@@ -85,7 +93,13 @@ struct Tree<'a> {
     ws: Workspace,
     best: Option<Candidate>,
     nodes: usize,
+    /// Split boxes of the controls instead of block intervals (few controls, many
+    /// blocks: a current law).
+    by_controls: bool,
 }
+
+/// Largest number of free flux directions for which the search splits the controls.
+const CONTROL_BRANCHING: usize = 3;
 
 impl Tree<'_> {
     fn incumbent(&self) -> f64 {
@@ -96,19 +110,19 @@ impl Tree<'_> {
     /// (tightened); writes the node's bound into `bound_out`.
     fn evaluate(
         &mut self,
-        lo: Vec<f64>,
-        hi: Vec<f64>,
+        region: Region,
         parent: Option<&Relaxed>,
         bound_out: &mut f64,
     ) -> Option<Node> {
+        let (lo, hi) = (&region.lo, &region.hi);
         let cutoff = self.incumbent() + self.tol;
         // Cheap bounds first: the dual at the parent's and the incumbent's multipliers.
         let mut cheap = f64::INFINITY;
         if let Some(p) = parent {
-            cheap = cheap.min(self.blocks.dual_value(self.d, &lo, &hi, p.lam, &p.mu));
+            cheap = cheap.min(self.blocks.dual_value(self.d, lo, hi, p.lam, &p.mu));
         }
         if let Some(c) = &self.best {
-            cheap = cheap.min(self.blocks.dual_value(self.d, &lo, &hi, c.lam, &c.mu));
+            cheap = cheap.min(self.blocks.dual_value(self.d, lo, hi, c.lam, &c.mu));
         }
         if cheap <= cutoff {
             *bound_out = cheap;
@@ -145,7 +159,7 @@ impl Tree<'_> {
             }
             // The KKT multipliers of a pattern inside the node bound it too.
             if (0..lo.len()).all(|j| c.zeta[j] >= lo[j] - 1e-12 && c.zeta[j] <= hi[j] + 1e-12) {
-                bound = bound.min(self.blocks.dual_value(self.d, &lo, &hi, c.lam, &c.mu));
+                bound = bound.min(self.blocks.dual_value(self.d, lo, hi, c.lam, &c.mu));
             }
             if c.t > self.incumbent() {
                 self.best = Some(c);
@@ -158,36 +172,86 @@ impl Tree<'_> {
         }
         Some(Node {
             bound,
-            lo,
-            hi,
+            region,
             relaxed,
         })
     }
 
-    /// The two children of `node`, split at [`Tree::split`], or `None` when every
-    /// interval is too narrow.
-    fn children(&self, node: &Node) -> Option<[(Vec<f64>, Vec<f64>); 2]> {
+    /// The two children of `node`, or `None` when every interval is too narrow: the
+    /// block (or the control that moves it most) chosen by [`Tree::split`].
+    fn children(&self, node: &Node) -> Option<[Region; 2]> {
         let (j, at) = self.split(node)?;
-        let (mut left_hi, mut right_lo) = (node.hi.clone(), node.lo.clone());
-        left_hi[j] = at;
-        right_lo[j] = at;
-        Some([(node.lo.clone(), left_hi), (right_lo, node.hi.clone())])
+        let reg = &node.region;
+        match &reg.controls {
+            None => {
+                let (mut left_hi, mut right_lo) = (reg.hi.clone(), reg.lo.clone());
+                left_hi[j] = at;
+                right_lo[j] = at;
+                Some([
+                    Region {
+                        lo: reg.lo.clone(),
+                        hi: left_hi,
+                        controls: None,
+                    },
+                    Region {
+                        lo: right_lo,
+                        hi: reg.hi.clone(),
+                        controls: None,
+                    },
+                ])
+            }
+            Some((zlo, zhi)) => {
+                // The control that moves block j most over its own range.
+                let a = (0..zlo.len()).max_by(|&a, &b| {
+                    let wa = self.blocks.sensitivity(j, a) * (zhi[a] - zlo[a]);
+                    let wb = self.blocks.sensitivity(j, b) * (zhi[b] - zlo[b]);
+                    wa.total_cmp(&wb)
+                })?;
+                let w = zhi[a] - zlo[a];
+                if w <= MIN_SPLIT {
+                    return None;
+                }
+                let z = self.blocks.controls(&node.relaxed.zeta)[a];
+                let at = if zlo[a] + 0.05 * w < 0.0 && 0.0 < zhi[a] - 0.05 * w {
+                    0.0
+                } else {
+                    z.clamp(zlo[a] + 0.1 * w, zhi[a] - 0.1 * w)
+                };
+                let (mut left_hi, mut right_lo) = (zhi.clone(), zlo.clone());
+                left_hi[a] = at;
+                right_lo[a] = at;
+                let child = |zl: Vec<f64>, zh: Vec<f64>| {
+                    // An empty block interval is an infeasible child: an empty region.
+                    let (lo, hi) = self
+                        .blocks
+                        .intervals_of(&zl, &zh, &reg.lo, &reg.hi)
+                        .unwrap_or_else(|| (vec![1.0; reg.lo.len()], vec![0.0; reg.lo.len()]));
+                    Region {
+                        lo,
+                        hi,
+                        controls: Some((zl, zh)),
+                    }
+                };
+                Some([child(zlo.clone(), left_hi), child(right_lo, zhi.clone())])
+            }
+        }
     }
 
     /// The block to split and where, or `None` when every interval is too narrow.
     fn split(&self, node: &Node) -> Option<(usize, f64)> {
         let r = &node.relaxed;
+        let (lo, hi) = (&node.region.lo, &node.region.hi);
         let mut best: Option<(f64, usize)> = None;
         let mut widest: Option<(f64, usize)> = None;
-        for j in 0..node.lo.len() {
-            let w = node.hi[j] - node.lo[j];
+        for j in 0..lo.len() {
+            let w = hi[j] - lo[j];
             if w <= MIN_SPLIT {
                 continue;
             }
             // The lift's violation weighted by the block's forces in both directions: a
             // block flat in the Lagrangian can still carry the perpendicular force.
             let weight = self.d.cu[j][0].abs() + self.d.cp[j][0].abs();
-            let z = r.zeta[j].clamp(node.lo[j], node.hi[j]);
+            let z = r.zeta[j].clamp(lo[j], hi[j]);
             let score = weight * (r.s[j] - z * z).max(0.0);
             if best.is_none_or(|(s, _)| score > s) {
                 best = Some((score, j));
@@ -201,7 +265,7 @@ impl Tree<'_> {
             Some((s, j)) if s > 0.0 => j,
             _ => widest?.1,
         };
-        let (l, h) = (node.lo[j], node.hi[j]);
+        let (l, h) = (lo[j], hi[j]);
         let w = h - l;
         let at = if l + 0.05 * w < 0.0 && 0.0 < h - 0.05 * w {
             0.0
@@ -223,23 +287,49 @@ pub(super) fn search(blocks: &Blocks, d: &Direction, branches: usize, max_nodes:
         ws: Workspace::default(),
         best: None,
         nodes: 0,
+        by_controls: blocks.free() <= CONTROL_BRANCHING && blocks.free() < blocks.q(),
     };
     let mut heap = BinaryHeap::new();
     let mut root_bound = f64::NEG_INFINITY;
     let mut ignored = f64::NEG_INFINITY;
-    if let Some(root) = tree.evaluate(blocks.lo.clone(), blocks.hi.clone(), None, &mut root_bound) {
-        match (blocks.symmetric, tree.split(&root)) {
-            // Mirror symmetry: a block's sign may be fixed at the root.
-            (true, Some((j, _))) if blocks.lo[j] < 0.0 && blocks.hi[j] > 0.0 => {
-                let mut lo = blocks.lo.clone();
-                lo[j] = 0.0;
-                if let Some(node) =
-                    tree.evaluate(lo, blocks.hi.clone(), Some(&root.relaxed), &mut ignored)
-                {
+    let root_region = Region {
+        lo: blocks.lo.clone(),
+        hi: blocks.hi.clone(),
+        controls: tree.by_controls.then(|| blocks.control_box()),
+    };
+    if let Some(root) = tree.evaluate(root_region.clone(), None, &mut root_bound) {
+        // Mirror symmetry: the sign of one block (or control) may be fixed at the root.
+        let mirrored = match (blocks.symmetric, &root_region.controls) {
+            (true, None) => tree
+                .split(&root)
+                .filter(|&(j, _)| blocks.lo[j] < 0.0 && blocks.hi[j] > 0.0)
+                .map(|(j, _)| {
+                    let mut region = root_region.clone();
+                    region.lo[j] = 0.0;
+                    region
+                }),
+            (true, Some((zlo, zhi))) => (0..zlo.len())
+                .filter(|&a| zlo[a] < 0.0 && zhi[a] > 0.0)
+                .max_by(|&a, &b| (zhi[a] - zlo[a]).total_cmp(&(zhi[b] - zlo[b])))
+                .and_then(|a| {
+                    let mut zl = zlo.clone();
+                    zl[a] = 0.0;
+                    let (lo, hi) = blocks.intervals_of(&zl, zhi, &blocks.lo, &blocks.hi)?;
+                    Some(Region {
+                        lo,
+                        hi,
+                        controls: Some((zl, zhi.clone())),
+                    })
+                }),
+            _ => None,
+        };
+        match mirrored {
+            Some(region) => {
+                if let Some(node) = tree.evaluate(region, Some(&root.relaxed), &mut ignored) {
                     heap.push(node);
                 }
             }
-            _ => heap.push(root),
+            None => heap.push(root),
         }
     }
     let mut final_bound = f64::NEG_INFINITY;
@@ -258,8 +348,11 @@ pub(super) fn search(blocks: &Blocks, d: &Direction, branches: usize, max_nodes:
             closed = false;
             continue;
         };
-        for (clo, chi) in children {
-            if let Some(child) = tree.evaluate(clo, chi, Some(&node.relaxed), &mut ignored) {
+        for region in children {
+            if region.lo.iter().zip(&region.hi).any(|(l, h)| l > h) {
+                continue;
+            }
+            if let Some(child) = tree.evaluate(region, Some(&node.relaxed), &mut ignored) {
                 heap.push(child);
             }
         }

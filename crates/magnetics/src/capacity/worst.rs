@@ -1,14 +1,16 @@
 //! The worst load direction by continuous minimization of the certified capacity.
 //!
-//! A polar grid only brackets the minimum of the capacity over the direction. Each grid
-//! local minimum within [`MARGIN`] of the smallest (at most [`CANDIDATES`] of them) is
-//! refined by golden-section search over its two neighbouring grid intervals, every
-//! evaluation a certified direction; the smallest capacity found is the worst direction.
-//! The capacity is continuous in the direction and unimodal between neighbouring grid
-//! points of a fine enough grid (a kink at an on-pole or bisector direction is fine for
-//! golden section); refinement stops at [`ANGLE_TOL`].
+//! A grid of directions only brackets the minimum of the capacity over the direction.
+//! Each grid local minimum within [`MARGIN`] of the smallest (at most [`CANDIDATES`] of
+//! them) is refined by golden-section search over its two neighbouring grid intervals,
+//! every evaluation a certified direction; the smallest capacity found is the worst
+//! direction. The capacity is continuous in the direction and unimodal between
+//! neighbouring points of a fine enough grid (a kink at an on-pole or bisector direction
+//! is fine for golden section); refinement stops at [`ANGLE_TOL`].
 
-use super::{CapacityProblem, DirectionCapacity};
+use std::f64::consts::PI;
+
+use super::{CapacityProblem, DirectionCapacity, invalid};
 use crate::error::Result;
 
 /// Grid local minima within this relative margin of the smallest are refined.
@@ -21,26 +23,65 @@ const CANDIDATES: usize = 4;
 const ANGLE_TOL: f64 = 1e-9;
 
 impl CapacityProblem {
-    /// The worst direction near the minima of `grid` (equally spaced directions from 0,
-    /// as [`CapacityProblem::polar`] computes them), by golden-section search of the
-    /// certified capacity between grid neighbours. Returns the grid's own minimum when
-    /// the grid has fewer than three directions.
+    /// The worst direction near the minima of `grid` (equally spaced directions from 0
+    /// round the full circle, as [`CapacityProblem::polar`] computes them), by
+    /// golden-section search of the certified capacity between grid neighbours. Returns
+    /// the grid's own minimum when the grid has fewer than three directions.
     pub fn refine_worst(&self, grid: &[DirectionCapacity]) -> Result<DirectionCapacity> {
         let n = grid.len();
-        let Some(min) = grid.iter().min_by(|a, b| a.capacity.total_cmp(&b.capacity)) else {
-            return Err(super::invalid("directions", 0.0, "at least 1 direction"));
-        };
         if n < 3 {
-            return Ok(min.clone());
+            return grid
+                .iter()
+                .min_by(|a, b| a.capacity.total_cmp(&b.capacity))
+                .cloned()
+                .ok_or_else(|| invalid("directions", 0.0, "at least 1 direction"));
         }
-        let step = 2.0 * std::f64::consts::PI / n as f64;
+        let step = 2.0 * PI / n as f64;
+        let neighbours = |i: usize| ((i + n - 1) % n, (i + 1) % n);
+        let mut best = self.refine(grid, step, neighbours)?;
+        best.direction = best.direction.rem_euclid(2.0 * PI);
+        Ok(best)
+    }
+
+    /// The worst direction in `[from, to]` (rad, `from < to`): `samples` (>= 3) equally
+    /// spaced directions including both ends, then golden-section refinement of the grid
+    /// minima as in [`CapacityProblem::refine_worst`]. Use it on the fundamental domain
+    /// of a stator's symmetry group.
+    pub fn worst_between(&self, from: f64, to: f64, samples: usize) -> Result<DirectionCapacity> {
+        if !(from.is_finite() && to.is_finite() && from < to) {
+            return Err(invalid(
+                "direction range",
+                to - from,
+                "finite angles with from < to",
+            ));
+        }
+        let samples = samples.max(3);
+        let step = (to - from) / (samples - 1) as f64;
+        let grid = (0..samples)
+            .map(|i| self.direction(from + step * i as f64))
+            .collect::<Result<Vec<_>>>()?;
+        let neighbours = |i: usize| (i.saturating_sub(1), (i + 1).min(samples - 1));
+        self.refine(&grid, step, neighbours)
+    }
+
+    /// Golden-section refinement of the grid minima; `neighbours(i)` are the grid
+    /// neighbours of point `i` (the bracket is the grid point ± one `step`, clipped to the
+    /// neighbours' directions at the ends of an open grid).
+    fn refine(
+        &self,
+        grid: &[DirectionCapacity],
+        step: f64,
+        neighbours: impl Fn(usize) -> (usize, usize),
+    ) -> Result<DirectionCapacity> {
+        let Some(min) = grid.iter().min_by(|a, b| a.capacity.total_cmp(&b.capacity)) else {
+            return Err(invalid("directions", 0.0, "at least 1 direction"));
+        };
         let margin = MARGIN * min.capacity.abs().max(self.force_scale());
-        let mut candidates: Vec<usize> = (0..n)
+        let mut candidates: Vec<usize> = (0..grid.len())
             .filter(|&i| {
+                let (a, b) = neighbours(i);
                 let c = grid[i].capacity;
-                c <= grid[(i + n - 1) % n].capacity
-                    && c <= grid[(i + 1) % n].capacity
-                    && c <= min.capacity + margin
+                c <= grid[a].capacity && c <= grid[b].capacity && c <= min.capacity + margin
             })
             .collect();
         candidates.sort_by(|&a, &b| grid[a].capacity.total_cmp(&grid[b].capacity));
@@ -48,8 +89,11 @@ impl CapacityProblem {
         let mut best = min.clone();
         let g = (5.0_f64.sqrt() - 1.0) / 2.0;
         for i in candidates {
+            let (ia, ib) = neighbours(i);
             let centre = grid[i].direction;
-            let (mut a, mut c) = (centre - step, centre + step);
+            let a0 = if ia == i { centre } else { centre - step };
+            let c0 = if ib == i { centre } else { centre + step };
+            let (mut a, mut c) = (a0, c0);
             let mut x1 = c - g * (c - a);
             let mut x2 = a + g * (c - a);
             let mut f1 = self.direction(x1)?;
@@ -75,7 +119,6 @@ impl CapacityProblem {
                 }
             }
         }
-        best.direction = best.direction.rem_euclid(2.0 * std::f64::consts::PI);
         Ok(best)
     }
 }
