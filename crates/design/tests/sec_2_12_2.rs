@@ -122,3 +122,102 @@ proptest::proptest! {
         proptest::prop_assert!(fc > 0.0 && fc <= f / 2.0 + 1e-12);
     }
 }
+
+/// The capacity of the symmetric stator from the general solver of `ambkit-magnetics`,
+/// round the full circle (72 directions, refined worst direction), in units of
+/// `A_g B_sat² / μ0`.
+fn actuator_alpha(n: usize, arr: CoilArrangement) -> (f64, bool) {
+    use ambkit_magnetics::builders::{HeteropolarParams, heteropolar};
+    use ambkit_magnetics::capacity::{
+        CapacityMode, CapacityOptions, CapacityProblem, horseshoe_pairs,
+    };
+    let stator = heteropolar(&HeteropolarParams::symmetric(n, 0.0, 5e-4, 2e-4, 50.0)).unwrap();
+    let mut opts = CapacityOptions::new(CapacityMode::Limiting, 1.5);
+    if arr == CoilArrangement::HorseshoePaired {
+        opts.coil_coupling = Some(horseshoe_pairs(n).unwrap());
+    }
+    let polar = CapacityProblem::new(&stator.network, None, &opts)
+        .unwrap()
+        .polar(72)
+        .unwrap();
+    (polar.alpha.unwrap(), polar.unproven == 0)
+}
+
+/// Acceptance (issue 12 items 1, 2): `capacity table` (the symmetry-domain search of
+/// `capacity_factor`) equals `actuator capacity` (the full circle, another stator size,
+/// saturation and turns) on the symmetric stators of 3 to 20 poles, independent and
+/// horseshoe coils, to 1e-8 (each value is certified to 1e-9 of n times the largest
+/// pole force, which is ~1e-8 of α for 20 poles); both proven. Among them the 5-pole stator, where the
+/// separable dual is not tight (the old table printed that bound, 0.6545), and the 12- and
+/// 20-pole horseshoe stators (the old search missed their worst direction).
+#[test]
+fn sec_2_12_2_table_equals_actuator_capacity_for_3_to_20_poles() {
+    for n in 3..=20 {
+        for arr in [
+            CoilArrangement::Independent,
+            CoilArrangement::HorseshoePaired,
+        ] {
+            if arr == CoilArrangement::HorseshoePaired && n % 2 == 1 {
+                continue;
+            }
+            let f = capacity_factor(n, arr).unwrap();
+            let (alpha, proven) = actuator_alpha(n, arr);
+            assert!(f.proven && proven, "{n} {arr:?}");
+            assert!(
+                (f.alpha - alpha).abs() <= 1e-8 * alpha.max(1.0),
+                "{n} {arr:?}: table {} vs actuator {alpha}",
+                f.alpha
+            );
+            assert!(f.bound - f.alpha <= 1e-8 * f.alpha.max(1.0));
+            assert!(f.alignment_residual < 1e-9);
+        }
+    }
+    // The 5-pole value: 5/8 at a pole, the symmetric pattern b = (1, -0.809, 0.309,
+    // 0.309, -0.809) (closed form: the pair densities solve conservation and
+    // stationarity); the support-function bound the old table printed is 0.6545.
+    let f5 = capacity_factor(5, CoilArrangement::Independent).unwrap();
+    assert!(close(f5.alpha, 0.625, 1e-12), "{}", f5.alpha);
+}
+
+/// Issue 12 item 1: the horseshoe 12- and 20-leg capacity factors equal the support
+/// function of the horseshoe force set at the between-pairs direction 3π/n (closed form:
+/// pairs act as single poles at their centres with weight ½ (cos(θ_2m − ψ) +
+/// cos(θ_2m+1 − ψ)), and by symmetry the perpendicular multiplier vanishes there, so the
+/// capacity is the sum of the positive weights), and that direction is the worst. The old
+/// search over [0, 2π/n] from pole 0 missed it and printed the independent-coil value
+/// (12 legs: 1.8660, 11.5 % optimistic).
+#[test]
+fn sec_2_12_2_horseshoe_twelve_and_twenty_legs_at_three_pi_over_n() {
+    for n in [12usize, 20] {
+        let psi = 3.0 * std::f64::consts::PI / n as f64;
+        let th = |k: usize| 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+        let support: f64 = (0..n / 2)
+            .map(|m| 0.5 * ((th(2 * m) - psi).cos() + (th(2 * m + 1) - psi).cos()))
+            .filter(|w| *w > 0.0)
+            .sum();
+        let f = capacity_factor(n, CoilArrangement::HorseshoePaired).unwrap();
+        assert!(f.proven);
+        assert!(
+            close(f.alpha, support, 1e-9),
+            "{n}: {} vs {support}",
+            f.alpha
+        );
+        // The worst direction is 3π/n up to the pairs' symmetry (rotations by 4π/n,
+        // reflections through the pair bisectors).
+        let period = 4.0 * std::f64::consts::PI / n as f64;
+        let r = (f.worst_direction - psi).rem_euclid(period);
+        assert!(
+            r.min(period - r) < 1e-6,
+            "{n}: worst at {}",
+            f.worst_direction
+        );
+        let independent = capacity_factor(n, CoilArrangement::Independent).unwrap();
+        assert!(
+            independent.alpha > f.alpha * 1.03,
+            "{n}: horseshoe is lower"
+        );
+    }
+    let f12 = capacity_factor(12, CoilArrangement::HorseshoePaired).unwrap();
+    assert!(close(f12.alpha, 1.673032607, 1e-8));
+    assert!(close(1.866025404 / f12.alpha, 1.1154, 1e-4));
+}

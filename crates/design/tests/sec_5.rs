@@ -408,3 +408,46 @@ fn sec_5_3_3_linearity_bias_ratio() {
     assert!(close(linear_bias_ratio(1.0).unwrap(), 0.5, 1e-15));
     assert!(linear_bias_ratio(0.0).is_err());
 }
+
+/// Issue 12 item 1: a 12-pole horseshoe variant of the 5.4 design. The sized stator's
+/// worst-direction limiting capacity (its own network, horseshoe pairs, the design's
+/// saturation) meets the 6500 N peak force: the gap area comes from the horseshoe α, not
+/// the independent-coil value (with which it delivered about 5830 N).
+#[test]
+fn sec_5_4_twelve_pole_horseshoe_variant_meets_the_peak_force() {
+    use ambkit_magnetics::builders::{HeteropolarParams, heteropolar};
+    use ambkit_magnetics::capacity::{
+        CapacityMode, CapacityOptions, CapacityProblem, horseshoe_pairs,
+    };
+    let mut ch = DesignChoices::section_5_3();
+    ch.n_poles = 12;
+    ch.arrangement = CoilArrangement::HorseshoePaired;
+    ch.flux_splitting = 0.5;
+    let d = design(&req(), &ch, &catalog()).unwrap();
+    let stator = heteropolar(&HeteropolarParams::symmetric(
+        12,
+        0.0,
+        req().gap,
+        d.stator.gap_area,
+        d.turns,
+    ))
+    .unwrap();
+    let mut opts = CapacityOptions::new(CapacityMode::Limiting, ch.saturation);
+    opts.coil_coupling = Some(horseshoe_pairs(12).unwrap());
+    let polar = CapacityProblem::new(&stator.network, None, &opts)
+        .unwrap()
+        .polar(72)
+        .unwrap();
+    assert_eq!(polar.unproven, 0);
+    assert!(
+        close(polar.min_capacity, 6500.0, 1e-6 * 6500.0),
+        "worst-direction capacity {} N",
+        polar.min_capacity
+    );
+    // With the independent-coil α (1.8660) the same stator would have 11.5 % less area.
+    let independent = capacity_factor(12, CoilArrangement::Independent)
+        .unwrap()
+        .alpha;
+    let short = 6500.0 * d.capacity.alpha / independent;
+    assert!(close(short, 5827.7, 1.0), "{short}");
+}

@@ -132,8 +132,8 @@ impl Tree<'_> {
         let relaxed = relax(
             self.blocks,
             self.d,
-            &lo,
-            &hi,
+            lo,
+            hi,
             cutoff,
             0.1 * self.tol,
             &mut self.ws,
