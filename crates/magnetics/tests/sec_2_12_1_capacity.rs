@@ -659,3 +659,33 @@ fn sec_2_12_1_default_method_agrees_with_enumeration_seven_and_eight_poles() {
         }
     }
 }
+
+/// Regression (found by the cross-check above): an 8-pole random stator with
+/// horseshoe-paired coils at 25.43°, where the default method once returned a capacity
+/// above the enumerated minimum while claiming a branch-and-bound certificate.
+#[test]
+fn sec_2_12_1_regression_eight_pole_horseshoe_seed_170642() {
+    let (net, _) = random_stator(8, 170642);
+    let mut opts = CapacityOptions::new(CapacityMode::Limiting, BSAT);
+    opts.coil_coupling = Some(horseshoe_pairs(8).unwrap());
+    let default = CapacityProblem::new(&net, None, &opts).unwrap();
+    opts.method = ambkit_magnetics::capacity::CapacityMethod::Enumeration;
+    let reference = CapacityProblem::new(&net, None, &opts).unwrap();
+    let theta = 25.42627275611495_f64.to_radians();
+    let a = default.direction(theta).unwrap();
+    let r = reference.direction(theta).unwrap();
+    eprintln!(
+        "default b {:?} force {:?} lam {}",
+        a.flux_density, a.force, a.multiplier
+    );
+    assert_feasible(&a, theta).unwrap();
+    assert_feasible(&r, theta).unwrap();
+    assert!(
+        (a.capacity - r.capacity).abs() <= 1e-6 * unit(),
+        "default {} ({:?}, bound {}) vs enumeration {}",
+        a.capacity / unit(),
+        a.certificate,
+        a.bound / unit(),
+        r.capacity / unit()
+    );
+}

@@ -483,6 +483,21 @@ impl CapacityProblem {
                 det_dense(&m, d)
             };
             let mut singular: Vec<f64> = special.clone();
+            // The pencil's eigenvalues: real ones are poles of the stationary curve;
+            // complex ones close to the real axis make it swing sharply over a width
+            // of their imaginary part. Both get dense samples.
+            let eigen = pencil_eigenvalues(face, u, p);
+            let mut near_singular: Vec<f64> = Vec::new();
+            for &(re, im) in &eigen {
+                if im.abs() <= 1e-6 * (1.0 + re.abs()) {
+                    singular.push(re);
+                } else {
+                    near_singular.extend(
+                        [-4.0, -2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0, 4.0]
+                            .map(|t| re + t * im.abs()),
+                    );
+                }
+            }
             let mut prev_det: Option<(f64, f64)> = None;
             for s in 0..=SAMPLES {
                 let phi = -std::f64::consts::FRAC_PI_2
@@ -577,10 +592,13 @@ impl CapacityProblem {
                     if s == SAMPLES / 2 { 0.0 } else { phi.tan() }
                 })
                 .collect();
+            grid.extend(near_singular.iter().filter(|l| l.is_finite()));
             for &l in &singular {
-                let h = 1e-7 * (1.0 + l.abs());
-                grid.push(l - h);
-                grid.push(l + h);
+                for h in [1e-7, 1e-5, 1e-3, 1e-2] {
+                    let h = h * (1.0 + l.abs());
+                    grid.push(l - h);
+                    grid.push(l + h);
+                }
             }
             grid.sort_by(f64::total_cmp);
             let mut samples: Vec<Option<(f64, f64)>> = Vec::with_capacity(grid.len());
@@ -671,4 +689,62 @@ impl CapacityProblem {
             force: [f[0] + self.external[0], f[1] + self.external[1]],
         })
     }
+}
+
+/// The eigenvalues `(re, im)` of the face's pencil `(u − λ p)·Q`: the roots of
+/// `det(A − λ B)`, `A = u·Q`, `B = p·Q`. The real ones are the poles of the stationary
+/// curve; two of them may lie closer together than any sampling of `λ` resolves (the
+/// determinant then keeps its sign between samples), so they are computed, not searched
+/// for: with a shift `σ` where `A − σ B` is well conditioned, `λ = σ + 1/ν` for the
+/// eigenvalues `ν ≠ 0` of `(A − σ B)⁻¹ B`.
+fn pencil_eigenvalues(face: &Face, u: [f64; 2], p: [f64; 2]) -> Vec<(f64, f64)> {
+    let d = face.dim;
+    let pencil = |v: [f64; 2]| -> Vec<f64> {
+        (0..d * d)
+            .map(|k| v[0] * face.kqk[0][k] + v[1] * face.kqk[1][k])
+            .collect()
+    };
+    let (a, b) = (pencil(u), pencil(p));
+    let norm = a.iter().chain(&b).fold(0.0_f64, |m, x| m.max(x.abs()));
+    if norm == 0.0 || !norm.is_finite() {
+        return Vec::new();
+    }
+    // The best conditioned of a few shifts (largest |det| relative to the norm).
+    let shifted =
+        |sigma: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x - sigma * y).collect() };
+    let Some((sigma, _)) = [0.0, 0.37, -0.61, 1.7, -2.3, 4.1]
+        .into_iter()
+        .map(|sigma| {
+            let m = shifted(sigma);
+            let scale = m.iter().fold(0.0_f64, |s, x| s.max(x.abs())).max(1e-300);
+            (sigma, det_dense(&m, d).abs() / scale.powi(d as i32))
+        })
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+    else {
+        return Vec::new();
+    };
+    let m = shifted(sigma);
+    let mut k = Mat::<f64>::zeros(d, d);
+    for col in 0..d {
+        let rhs: Vec<f64> = (0..d).map(|row| b[row * d + col]).collect();
+        let Some(x) = solve_dense(&m, &rhs, d) else {
+            return Vec::new();
+        };
+        for row in 0..d {
+            k[(row, col)] = x[row];
+        }
+    }
+    let Ok(nu) = k.eigenvalues() else {
+        return Vec::new();
+    };
+    let largest = nu.iter().fold(0.0_f64, |s, z| s.max(z.re.hypot(z.im)));
+    nu.iter()
+        .filter(|z| z.re.hypot(z.im) > 1e-12 * largest)
+        .map(|z| {
+            // 1/ν = conj(ν)/|ν|².
+            let n2 = z.re * z.re + z.im * z.im;
+            (sigma + z.re / n2, -z.im / n2)
+        })
+        .filter(|(re, im)| re.is_finite() && im.is_finite())
+        .collect()
 }
