@@ -26,11 +26,16 @@
 //! | Hessenberg | 10/3 n^3                     | 4 (1 + min(p, m)) n^2                |
 //! | Modal      | ~27 n^3 (eigenvectors, residuals) + LU | 8 n p m (+ O(r^3 + r^2 m + p r m) per cluster) |
 //!
+//! The grids to evaluate on: [`frequency_grid`] (a log grid plus points around
+//! every lightly damped pole, so resonant peaks are resolved) and
+//! [`refine_grid`] (the same refinement of any ascending grid).
+//!
 //! All methods run single-threaded: the per-point work is too small to split
 //! profitably on two cores, and faer's parallelism is off in this workspace.
 
 mod cluster;
 mod direct;
+mod grid;
 mod hessenberg;
 mod modal;
 
@@ -40,6 +45,10 @@ use crate::error::{LtiError, Result};
 use crate::state_space::{StateSpace, Timebase};
 
 pub use direct::evaluate;
+pub use grid::{
+    ANGLE_STEP, REFINED_HALF_WIDTHS, RESONANCE_DAMPING_LIMIT, continuous_poles, frequency_grid,
+    refine_grid, system_frequency_grid,
+};
 
 /// The largest condition estimate of the eigenvector matrix for which
 /// [`FrequencyMethod::Auto`] uses the modal form.
