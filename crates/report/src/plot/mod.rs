@@ -2,7 +2,8 @@
 //!
 //! A [`Plot`] is one pair of axes: a title, an x and a y [`Axis`] (linear or
 //! log10, with label and unit), any number of named [`Series`] with automatic
-//! colours and a legend, optional [`Marker`]s and [`ReferenceLine`]s. A
+//! colours and a legend (placed where it covers no data, see
+//! [`LegendPosition`]), optional [`Marker`]s and [`ReferenceLine`]s. A
 //! [`Figure`] stacks several plots over one shared x axis; [`BodePlot`] builds
 //! the magnitude/phase figure of frequency responses. Everything renders to a
 //! self-contained SVG `String` (text is drawn with the generic `sans-serif`
@@ -34,6 +35,8 @@
 //! ```
 
 mod bode;
+mod labels;
+mod legend;
 mod render;
 mod ticks;
 
@@ -58,6 +61,7 @@ pub struct Axis {
     scale: Scale,
     range: Option<(f64, f64)>,
     tick_step: Option<f64>,
+    non_negative: bool,
 }
 
 impl Axis {
@@ -79,6 +83,7 @@ impl Axis {
             scale,
             range: None,
             tick_step: None,
+            non_negative: false,
         }
     }
 
@@ -102,6 +107,14 @@ impl Axis {
     /// the step is positive and finite.
     pub fn tick_step(mut self, step: f64) -> Self {
         self.tick_step = Some(step);
+        self
+    }
+
+    /// Marks a quantity that cannot be negative (a weight, a power, a count):
+    /// the padding of an automatic range then stops at zero instead of showing
+    /// negative values no data can have.
+    pub fn non_negative(mut self) -> Self {
+        self.non_negative = true;
         self
     }
 
@@ -286,17 +299,25 @@ impl ReferenceLine {
     }
 }
 
-/// Where the legend box goes, inside the plotting area.
+/// Where the legend box goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LegendPosition {
-    /// Top left corner.
-    UpperLeft,
-    /// Top right corner (the default).
+    /// The first inner corner (upper right, upper left, lower right, lower
+    /// left) whose box covers no drawn point, line or reference label; outside
+    /// the plotting area when every corner would cover something (the
+    /// default).
     #[default]
+    Auto,
+    /// Outside the plotting area: to its right, or below it when the legend
+    /// is too wide for the side.
+    Outside,
+    /// Top left corner, whatever it covers.
+    UpperLeft,
+    /// Top right corner, whatever it covers.
     UpperRight,
-    /// Bottom left corner.
+    /// Bottom left corner, whatever it covers.
     LowerLeft,
-    /// Bottom right corner.
+    /// Bottom right corner, whatever it covers.
     LowerRight,
     /// No legend.
     Hidden,
@@ -315,7 +336,8 @@ pub struct Plot {
 }
 
 impl Plot {
-    /// An empty plot, 800 × 480 px, legend at the upper right.
+    /// An empty plot, 800 × 480 px, legend placed automatically
+    /// ([`LegendPosition::Auto`]).
     pub fn new(title: impl Into<String>, x: Axis, y: Axis) -> Self {
         Plot {
             title: title.into(),

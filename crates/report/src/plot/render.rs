@@ -1,8 +1,5 @@
 //! Drawing plots and figures into an SVG string with `plotters`.
 
-use std::borrow::Cow;
-
-use plotters::chart::SeriesAnno;
 use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
@@ -11,22 +8,25 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use super::ticks::{AxisCoord, Ticks, ticks, to_axis};
-use super::{Axis, Color, LegendPosition, Marker, Placement, Plot, Scale, Series};
+use super::{Axis, Color, LegendPosition, Marker, Placement, Plot, Scale};
+use super::{labels, legend};
 use crate::error::{ReportError, Result};
 use crate::text::single_line;
 
 /// Font sizes as given to `plotters`, which writes `size / 1.24` into the SVG.
 const TITLE_FONT: f64 = 24.0;
 const CAPTION_FONT: f64 = 19.0;
-const LABEL_FONT: f64 = 15.0;
+pub(super) const LABEL_FONT: f64 = 15.0;
 const DESCRIPTION_FONT: f64 = 16.0;
-const NOTE_FONT: f64 = 14.0;
+pub(super) const NOTE_FONT: f64 = 14.0;
 /// Average width of a tick-label character, in pixels.
 const CHAR_WIDTH: u32 = 7;
 /// Fraction of the data span added above and below on y axes.
 const Y_PADDING: f64 = 0.05;
 
 const MARGIN_TOP: u32 = 12;
+/// Space above a panel's caption, px.
+const CAPTION_GAP: u32 = 6;
 const MARGIN_BOTTOM: u32 = 6;
 const MARGIN_LEFT: u32 = 8;
 const MARGIN_RIGHT: u32 = 24;
@@ -39,11 +39,11 @@ type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<AxisCoord, Axi
 type Points = Vec<Option<(f64, f64)>>;
 
 /// One plot's data, transformed to axis space.
-struct Panel<'a> {
-    plot: &'a Plot,
-    x_axis: &'a Axis,
+pub(super) struct Panel<'a> {
+    pub(super) plot: &'a Plot,
+    pub(super) x_axis: &'a Axis,
     /// Per series, each point in axis space or `None` where it cannot be shown.
-    points: Vec<Points>,
+    pub(super) points: Vec<Points>,
     x_data: Option<(f64, f64)>,
     y_data: Option<(f64, f64)>,
 }
@@ -57,6 +57,7 @@ struct Layout {
     x_labels: bool,
     x_area: u32,
     caption: Option<String>,
+    legend: Option<LegendPlan>,
 }
 
 /// Renders panels stacked top to bottom into one SVG document.
@@ -148,6 +149,7 @@ pub(super) fn render(
             x_labels,
             x_area,
             caption,
+            legend: None,
         });
     }
     // One y label area for all panels, so stacked plots line up.
@@ -158,18 +160,6 @@ pub(super) fn render(
         .max()
         .unwrap_or(1);
     let y_area = widest * CHAR_WIDTH + 16 + 24;
-    let plot_width = width
-        .saturating_sub(y_area + MARGIN_LEFT + MARGIN_RIGHT)
-        .max(60);
-    for (layout, panel) in layouts.iter_mut().zip(&prepared) {
-        layout.x_ticks = ticks(
-            panel.x_axis.scale,
-            layout.x.0,
-            layout.x.1,
-            (plot_width / 90) as usize,
-            panel.x_axis.tick_step,
-        );
-    }
 
     let draw_error = |error: &dyn std::fmt::Display| ReportError::Draw {
         figure: title.to_string(),
@@ -188,13 +178,199 @@ pub(super) fn render(
             )
             .map_err(|e| draw_error(&e))?
         };
-        let areas = body.split_evenly((prepared.len(), 1));
-        for ((area, panel), layout) in areas.iter().zip(&prepared).zip(layouts) {
+        let mut areas = Vec::with_capacity(prepared.len());
+        for (area, layout) in body.split_evenly((prepared.len(), 1)).iter().zip(&layouts) {
+            areas.push(match &layout.caption {
+                Some(caption) => area
+                    .margin(CAPTION_GAP, 0, 0, 0)
+                    .titled(
+                        caption,
+                        ("sans-serif", CAPTION_FONT).into_font().color(&BLACK),
+                    )
+                    .map_err(|e| draw_error(&e))?,
+                None => area.clone(),
+            });
+        }
+        let sizes: Vec<(u32, u32)> = areas.iter().map(DrawingArea::dim_in_pixel).collect();
+        plan_legends(&prepared, &mut layouts, &sizes, y_area);
+        for ((area, panel), mut layout) in areas.iter().zip(&prepared).zip(layouts) {
+            let (area_width, area_height) = area.dim_in_pixel();
+            let frame = frame(&layout, (area_width, area_height), y_area);
+            layout.x_ticks = ticks(
+                panel.x_axis.scale,
+                layout.x.0,
+                layout.x.1,
+                ((frame.right - frame.left).max(60) / 90) as usize,
+                panel.x_axis.tick_step,
+            );
             draw_panel(area, panel, layout, y_area).map_err(|e| draw_error(&e))?;
         }
         root.present().map_err(|e| draw_error(&e))?;
     }
     Ok(svg)
+}
+
+/// A panel's legend: its entries and where they go.
+struct LegendPlan {
+    entries: Vec<legend::Entry>,
+    rect: legend::Rect,
+    columns: usize,
+    /// Pixels taken from the right of the plotting area (shared by all panels
+    /// of a figure, so their x axes line up).
+    extra_right: i32,
+    /// Pixels taken from the bottom of the panel for a legend below.
+    extra_bottom: i32,
+}
+
+/// The plotting area of a panel with the space its legend takes.
+fn frame(layout: &Layout, (width, height): (u32, u32), y_area: u32) -> legend::Frame {
+    let (right, bottom) = layout
+        .legend
+        .as_ref()
+        .map_or((0, 0), |l| (l.extra_right, l.extra_bottom));
+    frame_with(layout, (width, height), y_area, right, bottom)
+}
+
+fn frame_with(
+    layout: &Layout,
+    (width, height): (u32, u32),
+    y_area: u32,
+    extra_right: i32,
+    extra_bottom: i32,
+) -> legend::Frame {
+    let signed = |v: u32| i32::try_from(v).unwrap_or(i32::MAX);
+    let left = signed(MARGIN_LEFT + y_area);
+    let top = signed(MARGIN_TOP);
+    let right = (signed(width) - signed(MARGIN_RIGHT) - extra_right).max(left + 60);
+    let bottom =
+        (signed(height) - signed(MARGIN_BOTTOM + layout.x_area) - extra_bottom).max(top + 40);
+    legend::Frame {
+        left,
+        top,
+        right,
+        bottom,
+        x: layout.x,
+        y: layout.y,
+    }
+}
+
+/// Places every panel's legend (see [`legend`]): inner corners where one is
+/// free, else to the right (the same room taken from every panel, so shared x
+/// axes stay aligned), else below.
+fn plan_legends(panels: &[Panel<'_>], layouts: &mut [Layout], sizes: &[(u32, u32)], y_area: u32) {
+    let entries: Vec<Vec<legend::Entry>> = panels
+        .iter()
+        .map(|p| match p.plot.legend {
+            LegendPosition::Hidden => Vec::new(),
+            _ => legend::entries(p),
+        })
+        .collect();
+    let shapes: Vec<legend::Shape> = entries.iter().map(|e| legend::shape(e, 1)).collect();
+    let side_room = |index: usize| {
+        let width = f64::from(sizes[index].0);
+        let need = shapes[index].width + legend::OUTSIDE_GAP;
+        (f64::from(need) <= legend::MAX_SIDE_FRACTION * width).then_some(need)
+    };
+    // Grow the room on the right until every panel that needs it has it.
+    let mut extra_right = 0;
+    let mut inside: Vec<Option<legend::Rect>> = vec![None; panels.len()];
+    for _ in 0..4 {
+        let mut needed = extra_right;
+        for (index, panel) in panels.iter().enumerate() {
+            if entries[index].is_empty() {
+                continue;
+            }
+            let frame = frame_with(&layouts[index], sizes[index], y_area, extra_right, 0);
+            let size = (shapes[index].width, shapes[index].height);
+            inside[index] = legend::inner_spot(panel, &frame, size, panel.plot.legend);
+            if inside[index].is_none() {
+                if let Some(need) = side_room(index) {
+                    needed = needed.max(need);
+                }
+            }
+        }
+        if needed == extra_right {
+            break;
+        }
+        extra_right = needed;
+    }
+    for (index, panel) in panels.iter().enumerate() {
+        if entries[index].is_empty() {
+            continue;
+        }
+        let layout = &layouts[index];
+        let frame = frame_with(layout, sizes[index], y_area, extra_right, 0);
+        let shape = shapes[index];
+        let size = (shape.width, shape.height);
+        let inner = legend::inner_spot(panel, &frame, size, panel.plot.legend);
+        let (rect, columns, extra_bottom) = if let Some(rect) = inner {
+            (rect, 1, 0)
+        } else if side_room(index).is_some_and(|need| need <= extra_right) {
+            let rect = legend::Rect {
+                x0: frame.right + legend::OUTSIDE_GAP,
+                y0: frame.top,
+                x1: frame.right + legend::OUTSIDE_GAP + shape.width,
+                y1: frame.top + shape.height,
+            };
+            (rect, 1, 0)
+        } else {
+            let columns = legend::columns_within(&entries[index], frame.right - frame.left);
+            let below = legend::shape(&entries[index], columns);
+            let room = below.height + 4;
+            let panel_height = i32::try_from(sizes[index].1).unwrap_or(i32::MAX);
+            if f64::from(room) <= 0.4 * f64::from(panel_height) {
+                let bottom = panel_height - i32::try_from(MARGIN_BOTTOM).unwrap_or(0) - room;
+                let x0 = frame.left + ((frame.right - frame.left - below.width) / 2).max(0);
+                let rect = legend::Rect {
+                    x0,
+                    y0: bottom + 2,
+                    x1: x0 + below.width,
+                    y1: bottom + 2 + below.height,
+                };
+                (rect, columns, room)
+            } else {
+                // No room anywhere: the corner that covers the least.
+                let candidates = [
+                    LegendPosition::UpperRight,
+                    LegendPosition::UpperLeft,
+                    LegendPosition::LowerRight,
+                    LegendPosition::LowerLeft,
+                ];
+                let best = candidates
+                    .iter()
+                    .filter_map(|&p| legend::inner_spot(panel, &frame, size, p))
+                    .min_by_key(|rect| legend::covered(panel, &frame, rect));
+                match best {
+                    Some(rect) => (rect, 1, 0),
+                    None => continue,
+                }
+            }
+        };
+        layouts[index].legend = Some(LegendPlan {
+            entries: entries[index].clone(),
+            rect,
+            columns,
+            extra_right,
+            extra_bottom,
+        });
+    }
+    // Panels without a legend still give up the room on the right.
+    for layout in layouts.iter_mut() {
+        if layout.legend.is_none() && extra_right > 0 {
+            layout.legend = Some(LegendPlan {
+                entries: Vec::new(),
+                rect: legend::Rect {
+                    x0: 0,
+                    y0: 0,
+                    x1: 0,
+                    y1: 0,
+                },
+                columns: 1,
+                extra_right,
+                extra_bottom: 0,
+            });
+        }
+    }
 }
 
 /// Checks a plot's input and transforms its data to axis space.
@@ -323,7 +499,11 @@ fn axis_range(
         };
         return Ok(((middle - half).max(f64::MIN), (middle + half).min(f64::MAX)));
     }
-    let (padded_lo, padded_hi) = (lo - span * padding, hi + span * padding);
+    let (mut padded_lo, padded_hi) = (lo - span * padding, hi + span * padding);
+    // Padding never makes a non-negative quantity look as if it could be negative.
+    if axis.non_negative && axis.scale == Scale::Linear && lo >= 0.0 && padded_lo < 0.0 {
+        padded_lo = 0.0;
+    }
     if padded_lo.is_finite() && padded_hi.is_finite() {
         Ok((padded_lo, padded_hi))
     } else {
@@ -332,7 +512,7 @@ fn axis_range(
 }
 
 /// Text for an SVG `<text>`: one line, no characters XML forbids.
-fn svg_text(text: &str) -> String {
+pub(super) fn svg_text(text: &str) -> String {
     single_line(text)
         .chars()
         .map(|c| match c {
@@ -354,20 +534,24 @@ fn draw_panel<'b>(
 ) -> std::result::Result<(), DrawingAreaErrorKind<std::io::Error>> {
     let plot = panel.plot;
     let (x, y) = (layout.x, layout.y);
+    let pixels = frame(&layout, area.dim_in_pixel(), y_area);
     let x_major = layout.x_ticks.major.len();
     let y_major = layout.y_ticks.major.len();
+    let (extra_right, extra_bottom) = layout.legend.as_ref().map_or((0, 0), |l| {
+        (
+            u32::try_from(l.extra_right).unwrap_or(0),
+            u32::try_from(l.extra_bottom).unwrap_or(0),
+        )
+    });
 
     let mut builder = ChartBuilder::on(area);
     builder
         .margin_top(MARGIN_TOP)
-        .margin_bottom(MARGIN_BOTTOM)
+        .margin_bottom(MARGIN_BOTTOM + extra_bottom)
         .margin_left(MARGIN_LEFT)
-        .margin_right(MARGIN_RIGHT)
+        .margin_right(MARGIN_RIGHT + extra_right)
         .x_label_area_size(layout.x_area)
         .y_label_area_size(y_area);
-    if let Some(caption) = &layout.caption {
-        builder.caption(caption, ("sans-serif", CAPTION_FONT));
-    }
     let mut chart = builder.build_cartesian_2d(
         AxisCoord::new(x.0, x.1, layout.x_ticks, layout.x_labels),
         AxisCoord::new(y.0, y.1, layout.y_ticks, true),
@@ -401,6 +585,7 @@ fn draw_panel<'b>(
     ))?;
 
     draw_references(&mut chart, panel, (x, y))?;
+    draw_reference_labels(area, panel, &pixels)?;
 
     let bounds = Bounds {
         x_lo: x.0,
@@ -408,27 +593,11 @@ fn draw_panel<'b>(
         y_lo: y.0,
         y_hi: y.1,
     };
-    let mut named = 0;
     for (index, (series, points)) in plot.series.iter().zip(&panel.points).enumerate() {
         let color = rgb(series.color.unwrap_or_else(|| Color::series(index)));
-        let has_data = points.iter().any(Option::is_some);
-        let name = if series.name.is_empty() {
-            None
-        } else if has_data {
-            Some(svg_text(&series.name))
-        } else {
-            Some(format!("{} (no data)", svg_text(&series.name)))
-        };
-        let mut legend_pending = name.is_some();
-        named += usize::from(legend_pending);
-
         if series.line {
             for line in clip_polyline(points, &bounds) {
-                let annotation = chart.draw_series(LineSeries::new(line, color.stroke_width(2)))?;
-                if legend_pending {
-                    legend_pending = false;
-                    label(annotation, name.clone(), series, color);
-                }
+                chart.draw_series(LineSeries::new(line, color.stroke_width(2)))?;
             }
         }
         let inside = |p: &&(f64, f64)| bounds.contains(**p);
@@ -440,23 +609,26 @@ fn draw_panel<'b>(
                 .filter(|p| bounds.contains(*p))
                 .collect(),
         };
-        if !marked.is_empty() || legend_pending {
+        if !marked.is_empty() {
             let fill = color.filled();
             let points = marked.iter().copied();
-            let annotation = match series.marker.unwrap_or(Marker::Circle) {
-                Marker::Circle => chart.draw_series(points.map(|p| Circle::new(p, 3, fill)))?,
-                Marker::Square => chart.draw_series(
-                    points.map(|p| EmptyElement::at(p) + Rectangle::new([(-3, -3), (3, 3)], fill)),
-                )?,
+            match series.marker.unwrap_or(Marker::Circle) {
+                Marker::Circle => {
+                    chart.draw_series(points.map(|p| Circle::new(p, 3, fill)))?;
+                }
+                Marker::Square => {
+                    chart.draw_series(
+                        points.map(|p| {
+                            EmptyElement::at(p) + Rectangle::new([(-3, -3), (3, 3)], fill)
+                        }),
+                    )?;
+                }
                 Marker::Triangle => {
-                    chart.draw_series(points.map(|p| TriangleMarker::new(p, 4, fill)))?
+                    chart.draw_series(points.map(|p| TriangleMarker::new(p, 4, fill)))?;
                 }
                 Marker::Cross => {
-                    chart.draw_series(points.map(|p| Cross::new(p, 3, color.stroke_width(2))))?
+                    chart.draw_series(points.map(|p| Cross::new(p, 3, color.stroke_width(2))))?;
                 }
-            };
-            if legend_pending {
-                label(annotation, name, series, color);
             }
         }
     }
@@ -472,23 +644,8 @@ fn draw_panel<'b>(
         ))?;
     }
 
-    let position = match plot.legend {
-        LegendPosition::UpperLeft => Some(SeriesLabelPosition::UpperLeft),
-        LegendPosition::UpperRight => Some(SeriesLabelPosition::UpperRight),
-        LegendPosition::LowerLeft => Some(SeriesLabelPosition::LowerLeft),
-        LegendPosition::LowerRight => Some(SeriesLabelPosition::LowerRight),
-        LegendPosition::Hidden => None,
-    };
-    if let Some(position) = position.filter(|_| named > 0) {
-        chart
-            .configure_series_labels()
-            .position(position)
-            .margin(10)
-            .legend_area_size(28)
-            .label_font(("sans-serif", LABEL_FONT).into_font().color(&BLACK))
-            .background_style(WHITE.mix(0.88))
-            .border_style(BLACK.mix(0.35))
-            .draw()?;
+    if let Some(plan) = layout.legend.as_ref().filter(|l| !l.entries.is_empty()) {
+        legend::draw(area, plan.rect, &plan.entries, plan.columns)?;
     }
     Ok(())
 }
@@ -497,33 +654,14 @@ fn has_points(panel: &Panel<'_>) -> bool {
     panel.points.iter().flatten().any(Option::is_some)
 }
 
-/// Attaches the legend entry (line and/or marker) to a drawn series.
-fn label(
-    annotation: &mut SeriesAnno<'_, SVGBackend<'_>>,
-    name: Option<String>,
-    series: &Series,
-    color: RGBColor,
-) {
-    let Some(name) = name else {
-        return;
-    };
-    let line = series.line;
-    let marker = series.marker;
-    annotation.label(name).legend(move |at| LegendGlyph {
-        at,
-        line: line.then(|| color.stroke_width(2)),
-        marker: marker.map(|m| (m, color)),
-    });
-}
-
 /// A legend entry's symbol: a short line and/or a marker, drawn in pixels.
 ///
 /// (A composed `plotters` element would carry the backend type, whose
 /// borrowed lifetime the legend API cannot accept.)
-struct LegendGlyph {
-    at: (i32, i32),
-    line: Option<ShapeStyle>,
-    marker: Option<(Marker, RGBColor)>,
+pub(super) struct LegendGlyph {
+    pub(super) at: (i32, i32),
+    pub(super) line: Option<ShapeStyle>,
+    pub(super) marker: Option<(Marker, RGBColor)>,
 }
 
 impl<'a> PointCollection<'a, (i32, i32)> for &'a LegendGlyph {
@@ -573,68 +711,78 @@ impl<DB: DrawingBackend> Drawable<DB> for LegendGlyph {
     }
 }
 
+/// The dashed reference lines (labels are drawn by [`draw_reference_labels`]).
 fn draw_references(
     chart: &mut Chart<'_, '_>,
     panel: &Panel<'_>,
     (x, y): ((f64, f64), (f64, f64)),
 ) -> std::result::Result<(), DrawingAreaErrorKind<std::io::Error>> {
     let style = RGBColor(0x55, 0x55, 0x55).stroke_width(1);
-    let font = ("sans-serif", NOTE_FONT)
-        .into_font()
-        .color(&RGBColor(0x44, 0x44, 0x44));
     for line in &panel.plot.references {
-        let (ends, anchor, offset, pos) = match line.placement {
+        let ends = match line.placement {
             Placement::Horizontal(value) => {
                 let Some(v) = to_axis(panel.plot.y.scale, value).filter(|v| *v >= y.0 && *v <= y.1)
                 else {
                     continue;
                 };
-                (
-                    [(x.0, v), (x.1, v)],
-                    (x.1, v),
-                    (-6, -3),
-                    Pos::new(HPos::Right, VPos::Bottom),
-                )
+                [(x.0, v), (x.1, v)]
             }
             Placement::Vertical(value) => {
                 let Some(u) = to_axis(panel.x_axis.scale, value).filter(|u| *u >= x.0 && *u <= x.1)
                 else {
                     continue;
                 };
-                (
-                    [(u, y.0), (u, y.1)],
-                    (u, y.1),
-                    (4, 4),
-                    Pos::new(HPos::Left, VPos::Top),
-                )
+                [(u, y.0), (u, y.1)]
             }
         };
         chart.draw_series(DashedLineSeries::new(ends, 6, 4, style))?;
-        if let Some(text) = line.label.as_deref().filter(|t| !t.is_empty()) {
-            let text: Cow<'_, str> = Cow::Owned(svg_text(text));
-            chart.plotting_area().draw(
-                &(EmptyElement::at(anchor) + Text::new(text, offset, font.clone().pos(pos))),
-            )?;
+    }
+    Ok(())
+}
+
+/// The reference-line labels, where [`labels::place`] puts them (clear of the
+/// other reference lines and of one another).
+fn draw_reference_labels<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel<'_>,
+    frame: &legend::Frame,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let font = ("sans-serif", NOTE_FONT)
+        .into_font()
+        .color(&RGBColor(0x44, 0x44, 0x44))
+        .pos(Pos::new(HPos::Left, VPos::Top));
+    for label in labels::place(panel, frame) {
+        if label.on_line {
+            let r = label.rect;
+            area.draw(&Rectangle::new(
+                [(r.x0 - 2, r.y0), (r.x1 + 2, r.y1)],
+                WHITE.filled(),
+            ))?;
         }
+        area.draw(&Text::new(
+            label.text,
+            (label.rect.x0, label.rect.y0 + 1),
+            font.clone(),
+        ))?;
     }
     Ok(())
 }
 
 /// The drawable box, in axis space.
-struct Bounds {
-    x_lo: f64,
-    x_hi: f64,
-    y_lo: f64,
-    y_hi: f64,
+pub(super) struct Bounds {
+    pub(super) x_lo: f64,
+    pub(super) x_hi: f64,
+    pub(super) y_lo: f64,
+    pub(super) y_hi: f64,
 }
 
 impl Bounds {
-    fn contains(&self, (x, y): (f64, f64)) -> bool {
+    pub(super) fn contains(&self, (x, y): (f64, f64)) -> bool {
         x >= self.x_lo && x <= self.x_hi && y >= self.y_lo && y <= self.y_hi
     }
 
     /// Liang–Barsky: the part of segment `a`–`b` inside the box.
-    fn clip(&self, a: (f64, f64), b: (f64, f64)) -> Option<Clipped> {
+    pub(super) fn clip(&self, a: (f64, f64), b: (f64, f64)) -> Option<Clipped> {
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let mut t0 = 0.0_f64;
         let mut t1 = 1.0_f64;
@@ -677,7 +825,7 @@ impl Bounds {
 }
 
 /// The visible part of a segment, and whether each end was cut.
-struct Clipped {
+pub(super) struct Clipped {
     start: (f64, f64),
     end: (f64, f64),
     cut_start: bool,
@@ -686,7 +834,10 @@ struct Clipped {
 
 /// Splits a series into polylines inside `bounds`, breaking at missing
 /// points and where the line leaves the box.
-fn clip_polyline(points: &[Option<(f64, f64)>], bounds: &Bounds) -> Vec<Vec<(f64, f64)>> {
+pub(super) fn clip_polyline(
+    points: &[Option<(f64, f64)>],
+    bounds: &Bounds,
+) -> Vec<Vec<(f64, f64)>> {
     let mut lines = Vec::new();
     let mut current: Vec<(f64, f64)> = Vec::new();
     let mut flush = |current: &mut Vec<(f64, f64)>| {
@@ -732,6 +883,23 @@ fn isolated(points: &[Option<(f64, f64)>]) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn padding_keeps_non_negative_axes_non_negative() {
+        let range = |axis: Axis| axis_range(&axis, "y", Some((0.0, 10.0)), 0.05, "p").unwrap();
+        assert_eq!(range(Axis::linear("weight").non_negative()), (0.0, 10.5));
+        // A signed quantity that happens to be non-negative keeps its padding.
+        assert_eq!(range(Axis::linear("output")), (-0.5, 10.5));
+        let negative = axis_range(
+            &Axis::linear("w").non_negative(),
+            "y",
+            Some((-1.0, 1.0)),
+            0.05,
+            "p",
+        )
+        .unwrap();
+        assert_eq!(negative, (-1.1, 1.1));
+    }
 
     #[test]
     fn clipping_breaks_lines_at_the_box_and_at_gaps() {

@@ -555,3 +555,311 @@ fn smallest_figure_with_long_labels_renders() {
     .unwrap();
     assert_well_formed(&svg);
 }
+
+/// The value of attribute `name` in the tag text `tag`.
+fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let start = tag.find(&key)? + key.len();
+    let end = tag[start..].find('"')? + start;
+    Some(&tag[start..end])
+}
+
+/// Every start tag `<name ...>` in the SVG, as text.
+fn tags<'a>(svg: &'a str, name: &str) -> Vec<&'a str> {
+    let open = format!("<{name} ");
+    svg.match_indices(&open)
+        .filter_map(|(i, _)| svg[i..].find('>').map(|end| &svg[i..i + end]))
+        .collect()
+}
+
+/// `(x0, y0, x1, y1)` of every legend box (its background rectangle).
+fn legend_boxes(svg: &str) -> Vec<(f64, f64, f64, f64)> {
+    let opacity = super::legend::FILL_OPACITY.to_string();
+    tags(svg, "rect")
+        .into_iter()
+        .filter(|t| {
+            attribute(t, "opacity") == Some(opacity.as_str())
+                && attribute(t, "fill") == Some("#FFFFFF")
+        })
+        .map(|t| {
+            let v = |n| attribute(t, n).unwrap().parse::<f64>().unwrap();
+            (v("x"), v("y"), v("x") + v("width"), v("y") + v("height"))
+        })
+        .collect()
+}
+
+/// The data lines (stroke width 2) as pixel polylines.
+fn data_lines(svg: &str) -> Vec<Vec<(f64, f64)>> {
+    tags(svg, "polyline")
+        .into_iter()
+        .filter(|t| attribute(t, "stroke-width") == Some("2"))
+        .map(|t| {
+            attribute(t, "points")
+                .unwrap()
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Centres of the circle markers.
+fn circles(svg: &str) -> Vec<(f64, f64)> {
+    tags(svg, "circle")
+        .into_iter()
+        .map(|t| {
+            let v = |n| attribute(t, n).unwrap().parse::<f64>().unwrap();
+            (v("cx"), v("cy"))
+        })
+        .collect()
+}
+
+/// Whether segment `a`-`b` meets the box (sampled every quarter pixel).
+fn segment_meets(a: (f64, f64), b: (f64, f64), r: (f64, f64, f64, f64)) -> bool {
+    let steps = ((b.0 - a.0).hypot(b.1 - a.1) * 4.0).ceil().max(1.0) as usize;
+    (0..=steps).any(|k| {
+        let t = k as f64 / steps as f64;
+        let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        x >= r.0 && x <= r.2 && y >= r.1 && y <= r.3
+    })
+}
+
+/// The programmatic acceptance check: no data line or marker meets any legend
+/// box (markers inside a box are allowed only where the legend draws its own
+/// symbols, in the symbol column). Returns the boxes.
+fn assert_legends_clear_of_data(what: &str, svg: &str) -> Vec<(f64, f64, f64, f64)> {
+    let boxes = legend_boxes(svg);
+    assert!(!boxes.is_empty(), "{what}: no legend drawn");
+    for r in &boxes {
+        for line in data_lines(svg) {
+            for s in line.windows(2) {
+                assert!(
+                    !segment_meets(s[0], s[1], *r),
+                    "{what}: legend {r:?} covers the segment {:?}-{:?}",
+                    s[0],
+                    s[1]
+                );
+            }
+            if let [p] = line[..] {
+                assert!(!segment_meets(p, p, *r), "{what}: legend covers {p:?}");
+            }
+        }
+        for c in circles(svg) {
+            let symbol = (c.0 - (r.0 + 18.0)).abs() < 1.0;
+            let inside =
+                c.0 >= r.0 - 3.0 && c.0 <= r.2 + 3.0 && c.1 >= r.1 - 3.0 && c.1 <= r.3 + 3.0;
+            assert!(
+                !inside || symbol,
+                "{what}: legend {r:?} covers the marker {c:?}"
+            );
+        }
+    }
+    boxes
+}
+
+/// A line through the given corners of the unit square, densely sampled.
+fn through(name: &str, corners: &[(f64, f64)]) -> Series {
+    let mut x = Vec::new();
+    let mut y = Vec::new();
+    for pair in corners.windows(2) {
+        for k in 0..50 {
+            let t = f64::from(k) / 50.0;
+            x.push(pair[0].0 + t * (pair[1].0 - pair[0].0));
+            y.push(pair[0].1 + t * (pair[1].1 - pair[0].1));
+        }
+    }
+    if let Some(last) = corners.last() {
+        x.push(last.0);
+        y.push(last.1);
+    }
+    Series::new(name, x, y)
+}
+
+#[test]
+fn legends_never_cover_data() {
+    let (ul, ur, ll, lr, mid) = ((0.0, 1.0), (1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (0.5, 0.5));
+    let cases: Vec<(&str, Vec<Series>, LegendPosition)> = vec![
+        (
+            "upper right taken",
+            vec![through("a", &[mid, ur]), through("b", &[ll, mid])],
+            LegendPosition::Auto,
+        ),
+        (
+            "three corners taken",
+            vec![through("a", &[ul, mid, ur]), through("b", &[mid, lr])],
+            LegendPosition::Auto,
+        ),
+        (
+            "only the lower left free",
+            vec![through("a", &[ul, ur, lr]), through("b", &[ul, mid, lr])],
+            LegendPosition::Auto,
+        ),
+        (
+            "every corner taken",
+            vec![through("a", &[ul, lr]), through("b", &[ll, ur])],
+            LegendPosition::Auto,
+        ),
+        (
+            "asked to go outside",
+            vec![through("a", &[ll, mid])],
+            LegendPosition::Outside,
+        ),
+        (
+            "scatter everywhere",
+            vec![
+                Series::new(
+                    "cloud",
+                    (0..400)
+                        .map(|k| f64::from(k % 20) / 19.0)
+                        .collect::<Vec<_>>(),
+                    (0..400)
+                        .map(|k| f64::from(k / 20) / 19.0)
+                        .collect::<Vec<_>>(),
+                )
+                .without_line(),
+            ],
+            LegendPosition::Auto,
+        ),
+        (
+            "long names, data everywhere",
+            (0..6)
+                .map(|k| {
+                    let v = f64::from(k) / 5.0;
+                    through(
+                        &format!("a rather long series name number {k} of six"),
+                        &[(0.0, v), (1.0, 1.0 - v)],
+                    )
+                })
+                .collect(),
+            LegendPosition::Auto,
+        ),
+    ];
+    for (what, series, position) in cases {
+        let plot = series.into_iter().fold(
+            Plot::new(what, Axis::linear("x"), Axis::linear("y")).legend(position),
+            Plot::series,
+        );
+        let svg = plot.render_svg().unwrap();
+        assert_well_formed(&svg);
+        let boxes = assert_legends_clear_of_data(what, &svg);
+        if what == "every corner taken" || what == "asked to go outside" {
+            // Outside: to the right of the frame, which ends before the legend.
+            assert!(boxes[0].0 > 560.0, "{what}: {boxes:?}");
+        }
+        if what == "long names, data everywhere" {
+            // Too wide for the side: below the plot.
+            assert!(boxes[0].1 > 400.0, "{what}: {boxes:?}");
+        }
+    }
+
+    // Stacked panels with a shared x axis: each legend clear of its data, and
+    // the frames still aligned (the same right edge in every panel).
+    let t: Vec<f64> = (0..200).map(|k| f64::from(k) / 199.0).collect();
+    let panel = |name: &str, f: fn(f64) -> f64| {
+        Plot::new(name, Axis::linear("t"), Axis::linear(name)).series(Series::new(
+            name,
+            t.clone(),
+            t.iter().map(|&v| f(v)).collect::<Vec<_>>(),
+        ))
+    };
+    let figure = Figure::new("stacked")
+        .panel(panel("flat", |_| 1.0).series(Series::new("low", vec![0.0, 1.0], vec![0.0, 0.0])))
+        .panel(panel("wave", |v| (12.0 * v).sin()))
+        .panel(panel("ramp", |v| v))
+        .share_x();
+    let svg = figure.render_svg().unwrap();
+    assert_well_formed(&svg);
+    let boxes = assert_legends_clear_of_data("figure", &svg);
+    assert_eq!(boxes.len(), 3);
+    let frames: Vec<f64> = tags(&svg, "rect")
+        .into_iter()
+        .filter(|t| attribute(t, "fill") == Some("none") && attribute(t, "opacity") == Some("0.75"))
+        .map(|t| {
+            attribute(t, "x").unwrap().parse::<f64>().unwrap()
+                + attribute(t, "width").unwrap().parse::<f64>().unwrap()
+        })
+        .collect();
+    assert_eq!(frames.len(), 3, "{frames:?}");
+    assert!(frames.iter().all(|r| *r == frames[0]), "{frames:?}");
+}
+
+/// Labels of close reference lines (the ISO 14839-3 zone limits 9.5, 12 and 14 dB)
+/// neither overlap one another nor sit across another reference line.
+#[test]
+fn reference_labels_avoid_each_other_and_other_lines() {
+    let f: Vec<f64> = log_spaced(0.1, 3e4, 300);
+    let db: Vec<f64> = f
+        .iter()
+        .map(|f| -40.0 + 46.0 * (f / 3e4).powf(0.2))
+        .collect();
+    let mut plot = Plot::new(
+        "s",
+        Axis::log10("frequency").unit("Hz"),
+        Axis::linear("|S|").unit("dB"),
+    )
+    .series(Series::new("A.x", f, db));
+    let names = [
+        "zone A/B: |S| = 3 (9.5 dB)",
+        "B/C: 4 (12 dB)",
+        "C/D: 5 (14 dB)",
+    ];
+    for (value, name) in [9.54, 12.04, 13.98].into_iter().zip(names) {
+        plot = plot.reference(ReferenceLine::horizontal(value).label(name).keep_visible());
+    }
+    let svg = plot.render_svg().unwrap();
+    assert_well_formed(&svg);
+    let note = format!("{}", super::render::NOTE_FONT / 1.24);
+    let boxes: Vec<(f64, f64, f64, f64, String)> = tags(&svg, "text")
+        .into_iter()
+        .filter(|t| attribute(t, "font-size") == Some(note.as_str()))
+        .map(|t| {
+            let x: f64 = attribute(t, "x").unwrap().parse().unwrap();
+            let y: f64 = attribute(t, "y").unwrap().parse().unwrap();
+            let start = svg.find(t).unwrap() + t.len() + 1;
+            let text = svg[start..]
+                .split("</text>")
+                .next()
+                .unwrap()
+                .trim()
+                .to_string();
+            let w = f64::from(super::legend::text_width(&text, super::render::NOTE_FONT));
+            (x, y, x + w, y + 12.0, text)
+        })
+        .collect();
+    assert_eq!(boxes.len(), 3, "{boxes:?}");
+    let rows: Vec<f64> = tags(&svg, "polyline")
+        .into_iter()
+        .filter(|t| attribute(t, "stroke") == Some("#555555"))
+        .filter_map(|t| {
+            let points: Vec<(f64, f64)> = attribute(t, "points")
+                .unwrap()
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            (points.len() >= 2 && points.iter().all(|p| p.1 == points[0].1)).then(|| points[0].1)
+        })
+        .collect();
+    for (i, a) in boxes.iter().enumerate() {
+        for b in &boxes[i + 1..] {
+            let apart = a.2 <= b.0 || b.2 <= a.0 || a.3 <= b.1 || b.3 <= a.1;
+            assert!(apart, "labels overlap: {a:?} {b:?}");
+        }
+        // No line crosses a label, except its own through its middle (a label
+        // drawn on its line, over a white box).
+        let middle = (a.1 + a.3) / 2.0;
+        let crossing: Vec<&f64> = rows
+            .iter()
+            .filter(|y| **y > a.1 && **y < a.3 && (**y - middle).abs() > 2.0)
+            .collect();
+        assert!(
+            crossing.is_empty(),
+            "{a:?} crossed by the lines at {crossing:?}"
+        );
+    }
+}
