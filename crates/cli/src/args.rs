@@ -282,7 +282,8 @@ pub struct BodeArgs {
     /// Highest frequency (Hz, or with a unit). Default: a decade above the fastest pole or zero.
     #[arg(long)]
     pub to: Option<String>,
-    /// Number of log-spaced frequencies.
+    /// Number of log-spaced frequencies of the base grid; points are added near
+    /// lightly damped resonances so their peaks are resolved.
     #[arg(long, default_value_t = 400)]
     pub points: usize,
     /// Frequency-response method.

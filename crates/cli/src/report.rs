@@ -5,11 +5,11 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use ambkit_lti::bode::{bode, default_frequency_range, logspace};
+use ambkit_lti::bode::{bode, default_frequency_range};
 use ambkit_lti::difference_equation::tustin_polynomials;
 use ambkit_lti::discretize::{DiscretizationMethod, discretize};
 use ambkit_lti::eigen::{EigenTable, eigenvalues};
-use ambkit_lti::freqresp::{FrequencyOptions, frequency_response};
+use ambkit_lti::freqresp::{FrequencyOptions, frequency_response, system_frequency_grid};
 use ambkit_lti::margins::margins;
 use ambkit_lti::time_response::{ResponseOptions, step};
 use ambkit_lti::{StateSpace, Timebase};
@@ -215,7 +215,7 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
 
 fn bode_section(name: &str, sys: &StateSpace) -> Result<Section, CliError> {
     let (lo, hi) = default_frequency_range(sys)?;
-    let omega = logspace(lo, hi, 400)?;
+    let omega = system_frequency_grid(sys, lo, hi, 400)?;
     let response = frequency_response(sys, &omega, &FrequencyOptions::default())?;
     let data = bode(&response, sys.names());
     let svg = render::bode_svg(&format!("Bode diagram: {name}"), &data)?;

@@ -197,8 +197,26 @@ fn system_bode_and_sensitivity() {
         svg.to_str().unwrap(),
         "--json",
     ]);
-    assert_eq!(v["frequency_hz"].as_array().unwrap().len(), 50);
+    // --points is the base grid: the 50 log-spaced frequencies are all there, exactly
+    // (to rounding), plus points near the beam's lightly damped modes (0.5 %).
+    let hz: Vec<f64> = v["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    assert!(hz.windows(2).all(|w| w[0] < w[1]));
+    let (first, last) = (hz[0], hz[hz.len() - 1]);
+    for k in 0..50 {
+        let base = first * (last / first).powf(k as f64 / 49.0);
+        assert!(
+            hz.iter().any(|h| (h - base).abs() <= 1e-9 * base),
+            "base frequency {base} Hz missing"
+        );
+    }
+    assert!(hz.len() > 50, "{}", hz.len());
     assert_eq!(v["magnitude_db"].as_array().unwrap().len(), 1);
+    assert_eq!(v["magnitude_db"][0].as_array().unwrap().len(), hz.len());
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
     let bad = ambkit(&[
         "system", "bode", BEAM, "--input", "nothing", "--output", "S.x.w",
@@ -381,7 +399,19 @@ fn system_unbalance_of_the_compressor_closed_loop() {
         "--json",
     ]);
     assert_eq!(v["closed_loop"], Value::Bool(true));
-    assert_eq!(v["speeds_rpm"].as_array().unwrap().len(), 8);
+    // ":8" is the base grid: the 8 evenly spaced speeds are all there, plus points
+    // near the lightly damped closed-loop modes in the range.
+    let speeds: Vec<f64> = v["speeds_rpm"].as_array().unwrap().iter().map(f).collect();
+    assert!(speeds.windows(2).all(|w| w[0] < w[1]));
+    for k in 0..8 {
+        let base = 1000.0 + 2000.0 * k as f64;
+        assert!(
+            speeds.iter().any(|s| (s - base).abs() <= 1e-9 * base),
+            "base speed {base} rpm missing from {speeds:?}"
+        );
+    }
+    assert!(speeds.len() > 8, "{speeds:?}");
+    assert!((speeds[0] - 1000.0).abs() < 1e-9 && (speeds[speeds.len() - 1] - 15000.0).abs() < 1e-9);
     let outputs = v["outputs"].as_array().unwrap();
     let labels: Vec<&str> = outputs
         .iter()
@@ -392,7 +422,7 @@ fn system_unbalance_of_the_compressor_closed_loop() {
     }
     for o in outputs {
         let m: Vec<f64> = o["magnitude"].as_array().unwrap().iter().map(f).collect();
-        assert_eq!(m.len(), 8);
+        assert_eq!(m.len(), speeds.len());
         assert!(m.iter().all(|x| x.is_finite() && *x > 0.0));
         assert!(
             (f(&o["peak"]) - m.iter().copied().fold(0.0, f64::max)).abs() <= 1e-15 * f(&o["peak"])

@@ -26,7 +26,9 @@ use faer::{Mat, Side};
 use num_complex::Complex64;
 
 use ambkit_lti::eigen::EigenTable;
-use ambkit_lti::freqresp::{FrequencyMethod, FrequencyOptions, evaluate, frequency_response};
+use ambkit_lti::freqresp::{
+    FrequencyMethod, FrequencyOptions, evaluate, frequency_response, refine_grid,
+};
 use ambkit_lti::interconnect::interconnect;
 use ambkit_lti::zeros::zeros;
 use ambkit_lti::{SignalNames, StateSpace, Timebase};
@@ -506,8 +508,10 @@ impl ClosedLoop {
 
     /// The sensitivity of actuator axis `axis` (e.g. `A1.x`) with the other loops closed,
     /// from the closed-loop model (`S = u_total / u`), its peak over a logarithmic grid
-    /// (0.1 Hz to 3 x the largest closed-loop pole magnitude, 200 points a decade, then
-    /// refined by golden section) and its ISO 14839-3 zone. Errors: unknown axis; an
+    /// (0.1 Hz to 3 x the largest closed-loop pole magnitude, 200 points a decade, plus
+    /// points around each lightly damped closed-loop pole as
+    /// [`refine_grid`](ambkit_lti::freqresp::refine_grid) places them, then refined by
+    /// golden section) and its ISO 14839-3 zone. Errors: unknown axis; an
     /// unstable closed loop (the peak of S is then meaningless).
     pub fn sensitivity(&self, axis: &str) -> Result<AxisSensitivity> {
         let s = self.channel(&format!("{axis}.u"), &format!("{axis}.u_total"))?;
@@ -524,9 +528,12 @@ impl ClosedLoop {
         let wmin = 2.0 * PI * 0.1;
         let decades = (wmax / wmin).log10().max(1.0);
         let npts = (200.0 * decades).ceil() as usize + 1;
-        let omega: Vec<f64> = (0..npts)
+        let even: Vec<f64> = (0..npts)
             .map(|k| wmin * 10f64.powf(decades * k as f64 / (npts - 1) as f64))
             .collect();
+        // Extra points at the lightly damped closed-loop poles, so that a narrow
+        // resonance peak is bracketed before the golden-section refinement.
+        let omega = refine_grid(&even, &eig);
         let resp = frequency_response(
             &s,
             &omega,
@@ -546,7 +553,7 @@ impl ClosedLoop {
             |w: f64| -> Result<f64> { Ok(evaluate(&s, Complex64::new(0.0, w))?[(0, 0)].norm()) };
         let (mut lo, mut hi) = (
             omega[kmax.saturating_sub(1)].ln(),
-            omega[(kmax + 1).min(npts - 1)].ln(),
+            omega[(kmax + 1).min(omega.len() - 1)].ln(),
         );
         let g = 0.5 * (5f64.sqrt() - 1.0);
         for _ in 0..60 {

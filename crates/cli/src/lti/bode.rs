@@ -3,7 +3,9 @@
 use std::f64::consts::PI;
 
 use ambkit_lti::bode::{Bode, bode, default_frequency_range, logspace};
-use ambkit_lti::freqresp::{FrequencyMethod, FrequencyOptions, frequency_response};
+use ambkit_lti::freqresp::{
+    FrequencyMethod, FrequencyOptions, continuous_poles, frequency_response, refine_grid,
+};
 use ambkit_lti::{StateSpace, Timebase};
 use ambkit_model::units::Dimension;
 use serde::Serialize;
@@ -71,7 +73,8 @@ pub fn run(args: &BodeArgs) -> Result<(), CliError> {
     print(&text)
 }
 
-/// Log-spaced angular frequencies from the options, or around the poles and zeros.
+/// Log-spaced angular frequencies from the options, or around the poles and zeros,
+/// plus points around each lightly damped pole (see [`refine_grid`]).
 fn frequencies(args: &BodeArgs, sys: &StateSpace) -> Result<Vec<f64>, CliError> {
     let hz = |flag: &str, v: &Option<String>| -> Result<Option<f64>, CliError> {
         v.as_deref()
@@ -109,8 +112,9 @@ fn frequencies(args: &BodeArgs, sys: &StateSpace) -> Result<Vec<f64>, CliError> 
             "give at least 2 frequencies",
         ));
     }
-    Ok(logspace(lo, hi, args.points)?
+    let base: Vec<f64> = logspace(lo, hi, args.points)?
         .into_iter()
         .map(|f| 2.0 * PI * f)
-        .collect())
+        .collect();
+    Ok(refine_grid(&base, &continuous_poles(sys)?))
 }

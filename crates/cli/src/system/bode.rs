@@ -5,7 +5,9 @@ use std::f64::consts::PI;
 
 use ambkit_lti::StateSpace;
 use ambkit_lti::bode::{Bode, bode, default_frequency_range, logspace};
-use ambkit_lti::freqresp::{FrequencyMethod, FrequencyOptions, frequency_response};
+use ambkit_lti::freqresp::{
+    FrequencyMethod, FrequencyOptions, continuous_poles, frequency_response, refine_grid,
+};
 use ambkit_model::units::Dimension;
 use serde::Serialize;
 
@@ -24,7 +26,7 @@ struct BodeOutput<'a> {
 }
 
 /// Log-spaced angular frequencies from `--from`/`--to` (Hz) or around the channel's
-/// poles and zeros.
+/// poles and zeros, plus points around each lightly damped pole (see [`refine_grid`]).
 pub fn frequencies(
     from: &Option<String>,
     to: &Option<String>,
@@ -59,10 +61,11 @@ pub fn frequencies(
             "give at least 2 frequencies",
         ));
     }
-    Ok(logspace(lo, hi, points)?
+    let base: Vec<f64> = logspace(lo, hi, points)?
         .into_iter()
         .map(|f| 2.0 * PI * f)
-        .collect())
+        .collect();
+    Ok(refine_grid(&base, &continuous_poles(sys)?))
 }
 
 /// Runs the subcommand.

@@ -46,7 +46,9 @@ pub enum SystemCommand {
 pub struct UnbalanceArgs {
     /// Rotor model file (TOML) with [[unbalance]] tables.
     pub file: PathBuf,
-    /// Speed range "a..b" or "a..b:n" (default 81 points); bare numbers are rpm.
+    /// Speed range "a..b" or "a..b:n" (n evenly spaced speeds, default 81; points are
+    /// added near lightly damped modes so resonance peaks are resolved); bare numbers
+    /// are rpm.
     #[arg(long)]
     pub speeds: String,
     /// Write the displacement amplitudes (SVG) to this file.
@@ -113,7 +115,8 @@ pub struct SystemBodeArgs {
     /// Highest frequency (Hz, or with a unit). Default: from the poles and zeros.
     #[arg(long)]
     pub to: Option<String>,
-    /// Number of log-spaced frequencies.
+    /// Number of log-spaced frequencies of the base grid; points are added near
+    /// lightly damped resonances so their peaks are resolved.
     #[arg(long, default_value_t = 400)]
     pub points: usize,
     /// Write the Bode diagram (SVG) to this file.

@@ -3,8 +3,10 @@
 
 use std::f64::consts::PI;
 
-use ambkit_lti::bode::{default_frequency_range, logspace};
-use ambkit_lti::freqresp::{FrequencyOptions, frequency_response};
+use ambkit_lti::bode::default_frequency_range;
+use ambkit_lti::freqresp::{
+    FrequencyOptions, continuous_poles, frequency_grid, frequency_response,
+};
 use ambkit_model::RotorModel;
 use ambkit_rotor::AxisSensitivity;
 use serde::Serialize;
@@ -46,21 +48,38 @@ pub fn sensitivities(model: &RotorModel, speed: f64) -> Result<Vec<AxisSensitivi
 /// Named curves `(name, values)` over a common grid.
 pub type Curves = Vec<(String, Vec<f64>)>;
 
-/// `(frequencies in Hz, [(axis, |S| in dB)])` on a grid of 400 points (plus the peak frequencies) from 300 times
-/// below the lowest peak to above the fastest pole or zero of the first axis.
+/// `(frequencies in Hz, [(axis, |S| in dB)])` on a grid of 400 log-spaced points (plus
+/// points around every lightly damped closed-loop pole, and the peak frequencies)
+/// from 300 times below the lowest peak to a decade above the highest closed-loop
+/// mode or peak: above that `|S|` is flat at 0 dB.
 pub fn curves(axes: &[AxisSensitivity]) -> Result<(Vec<f64>, Curves), CliError> {
     let Some(first) = axes.first() else {
         return Ok((Vec::new(), Vec::new()));
     };
-    let (lo, hi) = default_frequency_range(&first.system)?;
+    // Every axis's S is a channel of the same closed loop: one set of poles.
+    let poles = continuous_poles(&first.system)?;
+    let (lo, default_hi) = default_frequency_range(&first.system)?;
+    let peak = |f: fn(f64, f64) -> f64, start: f64| {
+        axes.iter().map(|a| 2.0 * PI * a.peak_hz).fold(start, f)
+    };
+    let highest_mode = poles
+        .iter()
+        .filter(|p| p.re < 0.0 && p.im.abs() > 0.0)
+        .map(|p| p.im.abs())
+        .fold(peak(f64::max, 0.0), f64::max);
+    let hi = if highest_mode > 0.0 {
+        10.0 * highest_mode
+    } else {
+        default_hi
+    };
     // From 300 times below the lowest peak (the integrator's slope below is of no
     // interest and would squeeze the plot), at most down to the default range.
-    let lowest_peak = axes.iter().map(|a| a.peak_hz).fold(f64::INFINITY, f64::min);
-    let lo = lo.max(2.0 * PI * lowest_peak / 300.0).min(0.5 * hi);
+    let lo = lo.max(peak(f64::min, f64::INFINITY) / 300.0).min(0.5 * hi);
     // The grid holds every axis's peak frequency, so that the curves show the peaks.
-    let mut omega = logspace(lo, hi, 400)?;
+    let mut omega = frequency_grid(lo, hi, 400, &poles)?;
     omega.extend(axes.iter().map(|a| 2.0 * PI * a.peak_hz));
     omega.sort_by(f64::total_cmp);
+    omega.dedup();
     let hz: Vec<f64> = omega.iter().map(|w| w / (2.0 * PI)).collect();
     let mut out = Vec::with_capacity(axes.len());
     for a in axes {

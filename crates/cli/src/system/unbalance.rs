@@ -3,11 +3,12 @@
 //! displacements and bearing forces) when the file has one, else of the bare rotor on
 //! its supports.
 
+use ambkit_lti::freqresp::{continuous_poles, refine_grid};
 use ambkit_model::units::Dimension;
 use ambkit_report::{Axis, Column};
 use ambkit_rotor::{
-    ClosedLoopUnbalanceOptions, Gyroscopics, Probe, UnbalanceResponse, assemble,
-    closed_loop_unbalance_response, unbalance_response,
+    ClosedLoopUnbalanceOptions, Complex64, DampedModeOptions, Gyroscopics, Probe,
+    UnbalanceResponse, assemble, closed_loop_unbalance_response, damped_modes, unbalance_response,
 };
 use serde::Serialize;
 
@@ -55,7 +56,10 @@ pub fn run(args: &UnbalanceArgs) -> Result<(), CliError> {
         "rpm",
         81,
     )?;
-    let speeds = crate::rotor::linspace(lo, hi, n);
+    // The n evenly spaced speeds, plus points around every lightly damped mode in the
+    // range (the closed loop's at the file's speed, or the bare rotor's at mid-range),
+    // so that resonance peaks are resolved.
+    let even = crate::rotor::linspace(lo, hi, n);
     let response: UnbalanceResponse = if model.has_control() {
         let structural = model.structural_model(model.speed)?;
         let cl = assemble(
@@ -77,6 +81,7 @@ pub fn run(args: &UnbalanceArgs) -> Result<(), CliError> {
         if !cl.eigen_table()?.stable {
             return Err(super::unstable("unbalance response", &model, model.speed));
         }
+        let speeds = refine_grid(&even, &continuous_poles(&cl.system)?);
         closed_loop_unbalance_response(
             &structural,
             &cl,
@@ -92,8 +97,21 @@ pub fn run(args: &UnbalanceArgs) -> Result<(), CliError> {
             .iter()
             .flat_map(|u| Probe::translations(u.node.0))
             .collect();
+        // The modes only place extra points: without them the even grid stands.
+        let poles: Vec<Complex64> = damped_modes(
+            &model.rotor,
+            0.5 * (lo + hi),
+            &DampedModeOptions {
+                count: 16,
+                ..DampedModeOptions::default()
+            },
+        )
+        .map(|m| m.modes.iter().map(|m| m.eigenvalue).collect())
+        .unwrap_or_default();
+        let speeds = refine_grid(&even, &poles);
         unbalance_response(&model.rotor, &model.unbalances, &speeds, &probes)?
     };
+    let speeds = &response.speeds;
     let name = model.display_name();
     let rpm: Vec<f64> = speeds.iter().map(|s| crate::rotor::rpm(*s)).collect();
     if let Some(path) = &args.plot {
