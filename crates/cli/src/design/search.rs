@@ -138,17 +138,11 @@ fn progress_bar(total: usize, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// The Pareto scatter (SVG): at most 20 000 feasible candidates (evenly strided, so the
-/// file stays small) and the front highlighted.
+/// The Pareto scatter (SVG): every feasible candidate (the renderer thins the
+/// dominated cloud so the file stays small) and the front highlighted.
 pub fn pareto_plot(title: &str, p: &ambkit_design::ParetoFront) -> Result<String, CliError> {
     let [a, b] = p.objectives;
-    let stride = p.cloud.len().div_ceil(20_000).max(1);
-    let mut points: Vec<(f64, f64)> = p
-        .cloud
-        .iter()
-        .step_by(stride)
-        .map(|v| (v[0], v[1]))
-        .collect();
+    let mut points: Vec<(f64, f64)> = p.cloud.iter().map(|v| (v[0], v[1])).collect();
     let first = points.len();
     points.extend(
         p.designs
