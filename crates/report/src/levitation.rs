@@ -243,32 +243,83 @@ pub fn yaw_table(sweep: &YawSweep, every: usize) -> Result<Table> {
 }
 
 /// SVG of every coil's equilibrium current versus yaw angle (0..360 deg), with
-/// the current limits as dashed reference lines.
+/// the `+-` current limits as dashed lines (always in view).
+///
+/// Coils whose currents coincide at every angle (within 1e-9 of the largest
+/// current) share one line and one legend entry naming them all, so identical
+/// curves do not hide one another; a sweep in which no current changes says so
+/// in the title.
 ///
 /// # Errors
 /// When the plot cannot be rendered (no points).
 pub fn yaw_currents_svg(title: &str, sweep: &YawSweep) -> Result<String> {
     let angles: Vec<f64> = sweep.points.iter().map(|p| p.angle.to_degrees()).collect();
+    let curves: Vec<Vec<f64>> = (0..sweep.coil_names.len())
+        .map(|n| {
+            sweep
+                .points
+                .iter()
+                .map(|p| p.currents.get(n).copied().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let largest = curves
+        .iter()
+        .flatten()
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let tolerance = 1e-9 * largest.max(f64::MIN_POSITIVE);
+    let same = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= tolerance || (x.is_nan() && y.is_nan()))
+    };
+    // Groups of coils with the same current curve, in coil order.
+    let mut groups: Vec<(Vec<&str>, &[f64])> = Vec::new();
+    for (name, curve) in sweep.coil_names.iter().zip(&curves) {
+        match groups.iter_mut().find(|(_, c)| same(c, curve)) {
+            Some((names, _)) => names.push(name.as_str()),
+            None => groups.push((vec![name.as_str()], curve)),
+        }
+    }
+    let constant = curves.iter().all(|c| {
+        let finite: Vec<f64> = c.iter().copied().filter(|v| v.is_finite()).collect();
+        finite.windows(2).all(|w| (w[0] - w[1]).abs() <= tolerance)
+    });
+    let title = if constant && !angles.is_empty() {
+        format!("{title} (currents constant over yaw)")
+    } else {
+        title.to_string()
+    };
     let mut plot = Plot::new(
         title,
         Axis::linear("yaw angle").unit("deg").tick_step(45.0),
         Axis::linear("equilibrium current").unit("A"),
     );
-    for (n, name) in sweep.coil_names.iter().enumerate() {
-        let y: Vec<f64> = sweep
-            .points
-            .iter()
-            .map(|p| p.currents.get(n).copied().unwrap_or(f64::NAN))
-            .collect();
-        plot.push_series(Series::new(name.as_str(), angles.clone(), y));
+    for (names, curve) in &groups {
+        let label = if names.len() > 1 {
+            format!("{} (equal)", names.join(", "))
+        } else {
+            names.join("")
+        };
+        plot.push_series(Series::new(label, angles.clone(), curve.to_vec()));
     }
     let mut limits: Vec<f64> = sweep.current_limits.clone();
     limits.sort_by(f64::total_cmp);
     limits.dedup();
     for l in limits {
+        let text = NumberFormat::significant(4).format(l);
         plot = plot
-            .reference(ReferenceLine::horizontal(l).label(format!("+{l} A limit")))
-            .reference(ReferenceLine::horizontal(-l).label(format!("-{l} A limit")));
+            .reference(
+                ReferenceLine::horizontal(l)
+                    .label(format!("+{text} A limit"))
+                    .keep_visible(),
+            )
+            .reference(
+                ReferenceLine::horizontal(-l)
+                    .label(format!("-{text} A limit"))
+                    .keep_visible(),
+            );
     }
     plot.render_svg()
 }

@@ -6,7 +6,9 @@
 
 use std::f64::consts::PI;
 
-use ambkit_rotor::{AxisSensitivity, Campbell, IsoZone, PoleZeroKind, PoleZeroTable, Whirl};
+use ambkit_rotor::{
+    AxisSensitivity, Campbell, IsoZone, PoleZeroKind, PoleZeroTable, StabilityBoundary, Whirl,
+};
 
 use crate::error::Result;
 use crate::number::NumberFormat;
@@ -34,8 +36,48 @@ pub fn modes_table(title: &str, hz: &[f64]) -> Result<Table> {
     Ok(table)
 }
 
+/// What sits at a station along the rotor, for [`mode_shapes_svg`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StationKind {
+    /// A pin, clamp or bearing support.
+    Support,
+    /// A displacement sensor.
+    Sensor,
+    /// An actuator (magnetic bearing).
+    Actuator,
+}
+
+impl StationKind {
+    /// The legend name of the kind.
+    pub fn label(self) -> &'static str {
+        match self {
+            StationKind::Support => "support (pin, bearing)",
+            StationKind::Sensor => "sensor",
+            StationKind::Actuator => "actuator",
+        }
+    }
+}
+
+/// A named station along the rotor: a support, sensor or actuator at an axial
+/// position (m, from node 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Station {
+    /// What is there.
+    pub kind: StationKind,
+    /// Its name, written at the top of its line (empty for none).
+    pub name: String,
+    /// Axial position, m.
+    pub position: f64,
+}
+
+/// The normalized displacement at which stations are marked: below every mode
+/// shape (each lies in -1..=1).
+const STATION_ROW: f64 = -1.18;
+
 /// Mode shapes along the rotor (SVG): one line per mode, `shapes[k][node]` over the
-/// node positions `nodes_m` (m, shown in mm), labelled with `hz[k]`.
+/// node positions `nodes_m` (m, shown in mm), labelled with `hz[k]`, and the
+/// `stations` (supports, sensors, actuators) marked by a dotted vertical line with
+/// their name and a symbol per kind in a row below the shapes.
 ///
 /// # Errors
 /// As [`Plot::render_svg`].
@@ -44,14 +86,15 @@ pub fn mode_shapes_svg(
     nodes_m: &[f64],
     shapes: &[Vec<f64>],
     hz: &[f64],
+    stations: &[Station],
 ) -> Result<String> {
     let x: Vec<f64> = nodes_m.iter().map(|z| 1e3 * z).collect();
-    let mut plot = Plot::new(
-        title,
-        Axis::linear("axial position").unit("mm"),
-        Axis::linear("normalized displacement"),
-    )
-    .reference(ReferenceLine::horizontal(0.0));
+    let mut y_axis = Axis::linear("normalized displacement");
+    if !stations.is_empty() {
+        y_axis = y_axis.range(-1.3, 1.1);
+    }
+    let mut plot = Plot::new(title, Axis::linear("axial position").unit("mm"), y_axis)
+        .reference(ReferenceLine::horizontal(0.0));
     for (k, (shape, f)) in shapes.iter().zip(hz).enumerate() {
         plot.push_series(Series::new(
             format!(
@@ -62,6 +105,45 @@ pub fn mode_shapes_svg(
             x.clone(),
             shape.clone(),
         ));
+    }
+    for station in stations {
+        let mut line = ReferenceLine::vertical(1e3 * station.position);
+        if !station.name.is_empty() {
+            line = line.label(station.name.clone());
+        }
+        plot = plot.reference(line);
+    }
+    for (kind, marker, color) in [
+        (
+            StationKind::Support,
+            Marker::Triangle,
+            Color::rgb(0x33, 0x33, 0x33),
+        ),
+        (
+            StationKind::Sensor,
+            Marker::Square,
+            Color::rgb(0x00, 0x9E, 0x73),
+        ),
+        (
+            StationKind::Actuator,
+            Marker::Circle,
+            Color::rgb(0xD5, 0x5E, 0x00),
+        ),
+    ] {
+        let at: Vec<f64> = stations
+            .iter()
+            .filter(|s| s.kind == kind)
+            .map(|s| 1e3 * s.position)
+            .collect();
+        if !at.is_empty() {
+            let row = vec![STATION_ROW; at.len()];
+            plot.push_series(
+                Series::new(kind.label(), at, row)
+                    .without_line()
+                    .marker(marker)
+                    .color(color),
+            );
+        }
     }
     plot.render_svg()
 }
@@ -232,7 +314,8 @@ pub fn sensitivity_table(axes: &[AxisSensitivity]) -> Result<Table> {
 }
 
 /// Sensitivity magnitudes (SVG): `curves` of `(axis, |S| in dB)` over `frequency_hz`,
-/// with the zone limits 9.5 dB (A/B), 12 dB (B/C) and 14 dB (C/D) as dashed lines.
+/// with the zone limits 9.5 dB (A/B), 12 dB (B/C) and 14 dB (C/D) as labelled dashed
+/// lines, always in view (the y range is widened to them).
 ///
 /// # Errors
 /// As [`Plot::render_svg`].
@@ -246,8 +329,16 @@ pub fn sensitivity_svg(
         Axis::log10("frequency").unit("Hz"),
         Axis::linear("|S|").unit("dB"),
     );
-    for (limit, label) in [(3.0_f64, "A/B"), (4.0, "B/C"), (5.0, "C/D")] {
-        plot = plot.reference(ReferenceLine::horizontal(20.0 * limit.log10()).label(label));
+    for (limit, label) in [
+        (3.0_f64, "zone A/B: |S| = 3 (9.5 dB)"),
+        (4.0, "B/C: 4 (12 dB)"),
+        (5.0, "C/D: 5 (14 dB)"),
+    ] {
+        plot = plot.reference(
+            ReferenceLine::horizontal(20.0 * limit.log10())
+                .label(label)
+                .keep_visible(),
+        );
     }
     for (name, db) in curves {
         plot.push_series(Series::new(name.clone(), frequency_hz.to_vec(), db.clone()));
@@ -275,6 +366,66 @@ pub fn sweep_svg(
             parameter.to_vec(),
             values.clone(),
         ));
+    }
+    plot.render_svg()
+}
+
+/// The bandwidth sweep (SVG, spec fig 8.19): the real parts of the leading closed-loop
+/// roots (`curves`) against the roll-off pole frequency `poles_hz` (log axis), the
+/// stability limit `Re = 0`, and each stability boundary marked by a dashed vertical
+/// line with its frequency and a marker on `Re = 0`.
+///
+/// # Errors
+/// As [`Plot::render_svg`].
+pub fn bandwidth_sweep_svg(
+    title: &str,
+    poles_hz: &[f64],
+    curves: &[(String, Vec<f64>)],
+    boundaries: &[StabilityBoundary],
+) -> Result<String> {
+    let mut plot = Plot::new(
+        title,
+        Axis::log10("roll-off pole").unit("Hz"),
+        Axis::linear("real part").unit("1/s"),
+    )
+    .reference(
+        ReferenceLine::horizontal(0.0)
+            .label("Re = 0")
+            .keep_visible(),
+    );
+    for (name, values) in curves {
+        plot.push_series(Series::new(name.clone(), poles_hz.to_vec(), values.clone()));
+    }
+    for b in boundaries {
+        plot = plot.reference(ReferenceLine::vertical(b.pole_hz).label(format!(
+            "boundary {} Hz",
+            NumberFormat::significant(4)
+                .fixed_exponents(-3, 7)
+                .format(b.pole_hz)
+        )));
+    }
+    for (stable_above, name) in [
+        (true, "stability boundary (stable above)"),
+        (false, "stability boundary (unstable above)"),
+    ] {
+        let at: Vec<f64> = boundaries
+            .iter()
+            .filter(|b| b.stable_above == stable_above)
+            .map(|b| b.pole_hz)
+            .collect();
+        if !at.is_empty() {
+            let zeros = vec![0.0; at.len()];
+            plot.push_series(
+                Series::new(name, at, zeros)
+                    .without_line()
+                    .marker(if stable_above {
+                        Marker::Circle
+                    } else {
+                        Marker::Cross
+                    })
+                    .color(Color::rgb(0, 0, 0)),
+            );
+        }
     }
     plot.render_svg()
 }

@@ -197,6 +197,49 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The stations of `model` for a mode-shape plot: its spring supports and
+/// constraints (pins, clamps), sensors and actuators at their axial positions.
+pub fn stations(model: &RotorModel) -> Vec<ambkit_report::rotor::Station> {
+    use ambkit_report::rotor::{Station, StationKind};
+    let r = &model.rotor;
+    let at = |node: usize| r.node_positions().get(node).copied();
+    let mut out = Vec::new();
+    for s in r.supports() {
+        if let Some(position) = at(s.node.0) {
+            out.push(Station {
+                kind: StationKind::Support,
+                name: "support".into(),
+                position,
+            });
+        }
+    }
+    for c in r.constraints() {
+        if let Some(position) = at(c.node.0) {
+            let name = match c.fixed {
+                [true, true, false, false] => "pin",
+                [true, true, true, true] => "clamp",
+                _ => "constraint",
+            };
+            out.push(Station {
+                kind: StationKind::Support,
+                name: name.into(),
+                position,
+            });
+        }
+    }
+    out.extend(model.sensors.iter().map(|s| Station {
+        kind: StationKind::Sensor,
+        name: s.name.clone(),
+        position: s.position,
+    }));
+    out.extend(model.actuators.iter().map(|a| Station {
+        kind: StationKind::Actuator,
+        name: a.name.clone(),
+        position: a.position,
+    }));
+    out
+}
+
 /// A number with 6 significant digits.
 pub fn fmt(v: f64) -> String {
     ambkit_report::NumberFormat::significant(6).format(v)
@@ -258,8 +301,9 @@ pub fn report_section(model: &RotorModel) -> Result<ambkit_report::Section, CliE
                     model.rotor.node_positions(),
                     &shapes,
                     &hz,
+                    &stations(model),
                 )?,
-                "Translation x along the rotor, each mode normalized to a largest value of 1.",
+                "Translation x along the rotor, each mode normalized to a largest value of 1; supports, sensors and actuators are marked below the shapes.",
             ),
     );
     if !model.has_control() {

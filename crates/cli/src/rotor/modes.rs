@@ -96,6 +96,7 @@ pub fn run(args: &ModesArgs) -> Result<(), CliError> {
             &nodes_m,
             &shapes,
             &hz,
+            &super::stations(&model),
         )?;
         write_file(path, svg.as_bytes())?;
     }

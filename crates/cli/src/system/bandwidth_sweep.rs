@@ -3,7 +3,7 @@
 //! the stability boundaries (spec 8.15.1, fig 8.19).
 
 use ambkit_model::units::Dimension;
-use ambkit_report::{Axis, Column};
+use ambkit_report::Column;
 use ambkit_rotor::{
     BandwidthSweep, BandwidthSweepOptions, assemble, bandwidth_sweep, with_rolloff,
 };
@@ -67,12 +67,11 @@ pub fn run(args: &BandwidthSweepArgs) -> Result<(), CliError> {
         })
         .collect();
     if let Some(path) = &args.plot {
-        let svg = ambkit_report::rotor::sweep_svg(
+        let svg = ambkit_report::rotor::bandwidth_sweep_svg(
             &format!("Leading closed-loop roots versus roll-off pole: {name}"),
-            Axis::log10("roll-off pole").unit("Hz"),
-            Axis::linear("real part").unit("1/s"),
             &poles,
             &curves,
+            &sweep.boundaries,
         )?;
         write_file(path, svg.as_bytes())?;
     }
