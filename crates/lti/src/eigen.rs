@@ -13,6 +13,7 @@ use num_complex::Complex64;
 
 use crate::balance::balance;
 use crate::error::{LtiError, Result};
+use crate::stability::{Stability, StabilityTolerance, classify, overall};
 use crate::state_space::check_finite;
 
 /// The parallelism used for dense eigen decompositions.
@@ -149,11 +150,14 @@ pub struct RealMode {
     ///
     /// Positive for a decaying (stable) mode; negative for a growing (unstable)
     /// one, where `|tau|` is the e-folding growth time; `None` (JSON `null`) for
-    /// a zero exponent, whose time constant is infinite.
+    /// a marginal exponent (zero within the tolerance of
+    /// [`crate::stability`]), whose time constant is infinite.
     #[serde(rename = "time_constant_s")]
     pub time_constant: Option<f64>,
-    /// True when `sigma < 0` (a zero exponent is not stable).
+    /// True when the mode is [`Stability::Stable`] (a marginal one is not).
     pub stable: bool,
+    /// The verdict with the table's tolerance ([`EigenTable::tolerance`]).
+    pub stability: Stability,
 }
 
 /// One complex-pair row of an [`EigenTable`] (spec Table 8.3, "Complex eigenvalues").
@@ -176,12 +180,16 @@ pub struct ComplexMode {
     /// The same frequency in cycles per minute, `60 Hz`.
     #[serde(rename = "frequency_cpm")]
     pub cpm: f64,
-    /// True when `sigma < 0`.
+    /// True when the pair is [`Stability::Stable`] (`sigma` below the tolerance
+    /// of [`crate::stability`]; a marginal pair is not).
     pub stable: bool,
+    /// The verdict with the table's tolerance ([`EigenTable::tolerance`]).
+    pub stability: Stability,
 }
 
 /// The EIGS table of spec Table 8.3: the eigenvalues of a continuous-time `A`
-/// split into real ones and complex pairs, with stability per entry and overall.
+/// split into real ones and complex pairs, with stability per entry and overall
+/// (stable, marginal or unstable with the stated tolerance of [`crate::stability`]).
 ///
 /// Row order: real eigenvalues by decreasing exponent (the least stable, or the
 /// slowest decaying, first); complex pairs by increasing frequency (mode order),
@@ -192,24 +200,69 @@ pub struct EigenTable {
     pub real: Vec<RealMode>,
     /// Complex pairs, each listed once.
     pub complex: Vec<ComplexMode>,
-    /// True when every eigenvalue has a strictly negative real part.
+    /// True when the verdicts are those of a discrete-time `A` (on `|z| - 1`,
+    /// [`Self::discrete`]); false for continuous time (on the real part).
+    pub discrete: bool,
+    /// True when every eigenvalue is [`Stability::Stable`]: its real part is
+    /// negative beyond the tolerance.
     pub stable: bool,
+    /// The overall verdict ([`crate::stability::overall`]): unstable if any
+    /// entry is, else marginal if any is, else stable.
+    pub stability: Stability,
+    /// The tolerances the verdicts used ([`crate::stability`]).
+    pub tolerance: StabilityTolerance,
 }
 
 impl EigenTable {
-    /// The table of the eigenvalues of `a` (balanced, as [`eigenvalues`]).
+    /// The table of the eigenvalues of `a` (balanced, as [`eigenvalues`]), the
+    /// verdicts with the tolerance of [`StabilityTolerance::for_matrix`].
     ///
     /// Cost: that of [`eigenvalues`], about 10 n^3 flops.
     pub fn from_matrix(a: &Mat<f64>) -> Result<Self> {
-        Self::from_eigenvalues(&eigenvalues(a)?)
+        let values = eigenvalues(a)?;
+        Self::with_tolerance(&values, &StabilityTolerance::for_matrix(a, &values))
     }
 
-    /// The table of a given set of eigenvalues of a real matrix.
+    /// [`Self::from_matrix`] for eigenvalues `values` of `a` already computed.
+    pub fn from_matrix_eigenvalues(a: &Mat<f64>, values: &[Complex64]) -> Result<Self> {
+        Self::with_tolerance(values, &StabilityTolerance::for_matrix(a, values))
+    }
+
+    /// The table of the eigenvalues `values` of a discrete-time `a`: the rows
+    /// as for continuous time, the verdicts on `|z| - 1` with the tolerance of
+    /// [`StabilityTolerance::discrete`] ([`crate::stability::classify_discrete`]).
+    pub fn discrete(a: &Mat<f64>, values: &[Complex64]) -> Result<Self> {
+        let tol = StabilityTolerance::discrete(Some(a), values);
+        let verdicts = crate::stability::classify_discrete(values, &tol);
+        Self::with_verdicts(values, &verdicts, &tol, true)
+    }
+
+    /// The table of a given set of eigenvalues of a real matrix, the verdicts
+    /// with the tolerance scaled to their spectral radius
+    /// ([`StabilityTolerance::for_eigenvalues`]); prefer
+    /// [`Self::from_matrix`] or [`Self::with_tolerance`] when the matrix is at
+    /// hand (its norm can exceed the spectral radius).
     ///
     /// An eigenvalue with a zero imaginary part is real; one with a positive
     /// imaginary part stands for its pair, and negative imaginary parts (the
     /// conjugates) are skipped. Errors on a non-finite value.
     pub fn from_eigenvalues(values: &[Complex64]) -> Result<Self> {
+        Self::with_tolerance(values, &StabilityTolerance::for_eigenvalues(values))
+    }
+
+    /// The table of the eigenvalues `values` with the verdicts of
+    /// [`crate::stability::classify`] at tolerance `tol`. Errors on a
+    /// non-finite value.
+    pub fn with_tolerance(values: &[Complex64], tol: &StabilityTolerance) -> Result<Self> {
+        Self::with_verdicts(values, &classify(values, tol), tol, false)
+    }
+
+    fn with_verdicts(
+        values: &[Complex64],
+        verdicts: &[Stability],
+        tol: &StabilityTolerance,
+        discrete: bool,
+    ) -> Result<Self> {
         let mut real = Vec::new();
         let mut complex = Vec::new();
         for (k, v) in values.iter().enumerate() {
@@ -224,13 +277,16 @@ impl EigenTable {
             // A repeated real eigenvalue can come back as a "pair" whose imaginary
             // parts are rounding noise (|im| ~ eps |lambda|): list it as real.
             let noise = 1e3 * f64::EPSILON * v.norm();
+            let stability = verdicts[k];
             if v.im.abs() <= noise {
                 let sigma = v.re;
-                let time_constant = (sigma != 0.0).then(|| -1.0 / sigma);
+                let time_constant =
+                    (sigma != 0.0 && stability != Stability::Marginal).then(|| -1.0 / sigma);
                 real.push(RealMode {
                     exponent: sigma,
                     time_constant,
-                    stable: sigma < 0.0,
+                    stable: stability.is_stable(),
+                    stability,
                 });
             } else if v.im > 0.0 {
                 let (sigma, wd) = (v.re, v.im);
@@ -241,7 +297,8 @@ impl EigenTable {
                     log_dec: -2.0 * std::f64::consts::PI * sigma / wd,
                     frequency,
                     cpm: 60.0 * frequency,
-                    stable: sigma < 0.0,
+                    stable: stability.is_stable(),
+                    stability,
                 });
             }
         }
@@ -251,11 +308,14 @@ impl EigenTable {
                 .total_cmp(&b.imaginary)
                 .then(b.real.total_cmp(&a.real))
         });
-        let stable = real.iter().all(|r| r.stable) && complex.iter().all(|c| c.stable);
+        let stability = overall(verdicts);
         Ok(Self {
             real,
             complex,
-            stable,
+            discrete,
+            stable: stability.is_stable(),
+            stability,
+            tolerance: *tol,
         })
     }
 }
@@ -282,26 +342,34 @@ fn real_evd(a: &Mat<f64>, vectors: bool) -> Result<RawEvd> {
             scale: Vec::new(),
         });
     }
-    let bal = balance(a);
-    let mut s_re = Diag::<f64>::zeros(n);
-    let mut s_im = Diag::<f64>::zeros(n);
     let want = if vectors {
         ComputeEigenvectors::Yes
     } else {
         ComputeEigenvectors::No
     };
+    let scratch =
+        evd::evd_scratch::<f64>(n, ComputeEigenvectors::No, want, PAR, evd_params(vectors));
+    // The balanced copy, the Schur vectors when wanted, and faer's workspace.
+    let matrices = if vectors { 2 } else { 1 };
+    crate::memory::check_memory(
+        format!("the eigenvalues of a {n} x {n} matrix"),
+        crate::memory::dense_bytes(n, n)
+            .saturating_mul(matrices)
+            .saturating_add(scratch.size_bytes() as u64),
+    )?;
+    let bal = balance(a);
+    let mut s_re = Diag::<f64>::zeros(n);
+    let mut s_im = Diag::<f64>::zeros(n);
     let mut u = if vectors {
         Mat::<f64>::zeros(n, n)
     } else {
         Mat::<f64>::zeros(0, 0)
     };
-    let mut mem = MemBuffer::new(evd::evd_scratch::<f64>(
-        n,
-        ComputeEigenvectors::No,
-        want,
-        PAR,
-        evd_params(vectors),
-    ));
+    let mut mem = MemBuffer::try_new(scratch).map_err(|_| LtiError::TooLarge {
+        what: format!("the eigensolver workspace for a {n} x {n} matrix"),
+        bytes: scratch.size_bytes() as u64,
+        limit: crate::memory::MEMORY_LIMIT,
+    })?;
     evd::evd_real(
         bal.balanced.as_ref(),
         s_re.as_mut(),

@@ -99,6 +99,22 @@ pub enum LtiError {
     /// A request that does not make sense for the given system.
     #[error("{0}")]
     Invalid(String),
+    /// A computation whose estimated working memory exceeds
+    /// [`crate::memory::MEMORY_LIMIT`]; refused before anything is allocated.
+    #[error(
+        "{what} would need about {} of memory (estimate), more than the {} ambkit allows one dense computation; reduce the problem size",
+        crate::memory::format_bytes(*bytes),
+        crate::memory::format_bytes(*limit)
+    )]
+    TooLarge {
+        /// What would be allocated, with its size (`"the 200001 x 200001 state
+        /// matrix of a transfer function of order 200001"`).
+        what: String,
+        /// The estimated bytes.
+        bytes: u64,
+        /// The limit, bytes ([`crate::memory::MEMORY_LIMIT`]).
+        limit: u64,
+    },
 }
 
 /// Shorthand for results of this crate.

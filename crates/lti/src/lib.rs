@@ -12,7 +12,9 @@
 //!   [`eigen`] (eigenvalues and the EIGS table of spec Table 8.3), [`freqresp`]
 //!   (Hessenberg and modal methods) and [`bode`], [`zeros`], [`margins`] (gain/phase margins,
 //!   sensitivity), [`time_response`] (step, impulse, sampled input), [`lqr`] (continuous
-//!   and discrete Riccati equations).
+//!   and discrete Riccati equations), [`stability`] (stable / marginal / unstable
+//!   verdicts with a stated tolerance), [`memory`] (size estimates checked before
+//!   dense allocations).
 //!
 //! It depends on no other ambkit crate and never does I/O or printing.
 //!
@@ -37,8 +39,10 @@ pub mod interconnect;
 pub mod linalg;
 pub mod lqr;
 pub mod margins;
+pub mod memory;
 mod names;
 pub mod polynomial;
+pub mod stability;
 mod state_space;
 pub mod time_response;
 pub mod transfer_function;

@@ -212,6 +212,11 @@ impl Polynomial {
         if n == 0 {
             return Ok(roots);
         }
+        // The companion matrix, its balanced copy and the eigensolver's own.
+        crate::memory::check_memory(
+            format!("the roots of a polynomial of degree {n} (its {n} x {n} companion matrix)"),
+            crate::memory::dense_bytes(n, n).saturating_mul(3),
+        )?;
         let lead = c[0];
         // Companion matrix in the form of spec 8.2.1: ones on the superdiagonal,
         // the normalized coefficients in the last row.

@@ -232,12 +232,21 @@ impl TransferFunction {
     /// `G = D + R(s) / den(s)` with `D = alpha_n / beta_n`. The timebase is carried over;
     /// signal names are the defaults `u0`, `y0`, `x0...`.
     ///
-    /// Errors with [`LtiError::Improper`] when `m > n`. Cost: O(n^2).
+    /// Errors with [`LtiError::Improper`] when `m > n`, and with
+    /// [`LtiError::TooLarge`] (before allocating) when the dense `A` of `8 n^2`
+    /// bytes exceeds [`crate::memory::MEMORY_LIMIT`]: the order limit is about
+    /// 32 700. Cost: O(n^2).
     pub fn to_state_space(&self) -> Result<StateSpace> {
         let (m, n) = (self.num.degree(), self.den.degree());
         if !self.num.is_zero() && m > n {
             return Err(LtiError::Improper { num: m, den: n });
         }
+        // A, B, C of order n: n^2 + 2n entries, refused before allocating when
+        // beyond the memory limit (200 001 coefficients would need 320 GB).
+        crate::memory::check_memory(
+            format!("the {n} x {n} state matrix of a transfer function of order {n}"),
+            crate::memory::dense_bytes(n, n + 2),
+        )?;
         let lead = self.den.leading_coefficient();
         let beta: Vec<f64> = self.den.ascending().iter().map(|b| b / lead).collect();
         let mut alpha: Vec<f64> = self.num.ascending().iter().map(|a| a / lead).collect();

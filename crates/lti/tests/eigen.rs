@@ -227,3 +227,89 @@ proptest! {
         prop_assert!((sum1 - sum2).norm() <= 1e-8 * norm_a.max(1.0) * n as f64);
     }
 }
+
+/// Issue 11, item 2: marginal poles are not given a verdict by their rounding
+/// noise. A double integrator (yaw of the LGMSS) and an undamped pair hidden in
+/// a similarity with a saddle pair: QR returns the double zero split by about
+/// sqrt(eps |A|) and the pair with a rounding-level real part; the table calls
+/// both "marginal" (tolerance 1000 eps s on the mean of each 4.7e-7 s cluster),
+/// the saddle "unstable" and "stable", and the system unstable; without the
+/// saddle's unstable half it is marginal, never "stable".
+#[test]
+fn issue_11_marginal_poles_are_marginal_not_stable_or_unstable() {
+    use ambkit_lti::stability::Stability;
+    let mut j = Mat::<f64>::zeros(6, 6);
+    j[(0, 1)] = 1.0; // double integrator
+    j[(2, 3)] = -11.59; // undamped pair +-11.59 j
+    j[(3, 2)] = 11.59;
+    j[(4, 4)] = 188.68; // saddle
+    j[(5, 5)] = -188.68;
+    let a = hide(&j, 31);
+    let table = EigenTable::from_matrix(&a).unwrap();
+    assert_eq!(table.stability, Stability::Unstable);
+    assert!(!table.stable);
+    let count = |s: Stability| {
+        table.real.iter().filter(|m| m.stability == s).count()
+            + table.complex.iter().filter(|m| m.stability == s).count()
+    };
+    assert_eq!(count(Stability::Unstable), 1, "{table:?}");
+    assert_eq!(count(Stability::Stable), 1, "{table:?}");
+    assert!(count(Stability::Marginal) >= 2, "{table:?}");
+    for m in table
+        .real
+        .iter()
+        .filter(|m| m.stability == Stability::Marginal)
+    {
+        assert_eq!(
+            m.time_constant, None,
+            "a marginal exponent has no time constant"
+        );
+    }
+    println!("tolerance {:?}", table.tolerance);
+    // The same without the unstable half: marginal overall.
+    let mut k = j.clone();
+    k[(4, 4)] = -3.0;
+    let table = EigenTable::from_matrix(&hide(&k, 32)).unwrap();
+    assert_eq!(table.stability, Stability::Marginal, "{table:?}");
+    assert!(!table.stable);
+    // And with every pole strictly in the left half plane: stable.
+    let mut s = k.clone();
+    s[(0, 0)] = -1.0;
+    s[(1, 1)] = -2.0;
+    s[(2, 2)] = -0.5;
+    s[(3, 3)] = -0.5;
+    let table = EigenTable::from_matrix(&hide(&s, 33)).unwrap();
+    assert_eq!(table.stability, Stability::Stable);
+    assert!(table.stable);
+}
+
+/// Issue 11, item 1: a matrix whose eigensolver workspace would exceed the
+/// memory limit is refused before allocating, never an allocation panic.
+#[test]
+fn issue_11_eigenvalues_beyond_the_memory_limit_are_refused() {
+    use ambkit_lti::memory::{MEMORY_LIMIT, dense_bytes};
+    // Large enough that the copy alone exceeds the limit; the input itself is
+    // an empty-looking 1 x 1 here, so build only the size check's view.
+    let n = 40_000;
+    assert!(dense_bytes(n, n) > MEMORY_LIMIT);
+    let tf = ambkit_lti::TransferFunction::new(vec![1.0], {
+        let mut d = vec![0.0; n + 1];
+        d[0] = 1.0;
+        d[n] = 1.0;
+        d
+    })
+    .unwrap();
+    match tf.to_state_space() {
+        Err(LtiError::TooLarge { bytes, limit, .. }) => {
+            assert_eq!(limit, MEMORY_LIMIT);
+            assert!(bytes > limit);
+        }
+        other => panic!("expected TooLarge, got {other:?}"),
+    }
+    match tf.poles() {
+        Err(e @ LtiError::TooLarge { .. }) => {
+            assert!(e.to_string().contains("degree 40000"), "{e}");
+        }
+        other => panic!("expected TooLarge, got {other:?}"),
+    }
+}

@@ -367,3 +367,22 @@ proptest! {
         prop_assert!(left.is_empty());
     }
 }
+
+/// Issue 11, item 1: `lti eig` on a transfer function with 200 002 denominator
+/// coefficients allocated a 320 GB companion matrix; the realization is refused
+/// with the estimate and the limit (order limit about 32 700 at 8 GiB).
+#[test]
+fn issue_11_huge_order_realization_is_refused_with_the_estimate() {
+    let mut den = vec![1.0; 200_002];
+    den[0] = 1.0;
+    let tf = TransferFunction::new(vec![1.0], den).unwrap();
+    let err = tf.to_state_space().unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, LtiError::TooLarge { .. }), "{err:?}");
+    assert!(text.contains("order 200001"), "{text}");
+    assert!(text.contains("320 GB"), "{text}");
+    assert!(text.contains("8.59 GB"), "{text}");
+    // Just below the limit still realizes (no allocation of the big size is tried here).
+    let small = TransferFunction::new(vec![1.0], vec![1.0; 101]).unwrap();
+    assert_eq!(small.to_state_space().unwrap().states(), 100);
+}
