@@ -169,14 +169,20 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
         section = section.paragraph(d.clone());
     }
     let values = eigenvalues(sys.a())?;
-    let table = EigenTable::from_eigenvalues(&values)?;
+    let table = if matches!(sys.timebase(), Timebase::Discrete { .. }) {
+        EigenTable::discrete(sys.a(), &values)?
+    } else {
+        EigenTable::from_matrix_eigenvalues(sys.a(), &values)?
+    };
     let mut eig = Section::new("Eigenvalues (EIGS form, spec Table 8.3)");
     for t in render::eigen_tables(&table)? {
         if !t.rows().is_empty() {
             eig = eig.table(t);
         }
     }
-    eig = eig.paragraph(if table.stable { "Stable." } else { "Unstable." });
+    eig = eig.paragraph(super::rotor::capitalized(&render::stability_verdict(
+        &table,
+    )));
     if !values.is_empty() {
         eig = eig.figure(
             render::pole_map_svg(&format!("Eigenvalues: {name}"), &values)?,

@@ -1,5 +1,6 @@
 //! Open-loop analysis and LQR design for the linear LGMSS model.
 
+use ambkit_lti::stability::{Stability, StabilityTolerance, classify, overall};
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
@@ -25,8 +26,12 @@ pub struct OpenLoopMode {
     pub im: f64,
     /// The dominant pose coordinate (angles weighted by half the core length).
     pub axis: String,
-    /// True when `re > 0` (within a relative tolerance).
+    /// True when the mode is [`Stability::Unstable`].
     pub unstable: bool,
+    /// The verdict with the tolerance of [`ambkit_lti::stability`] (scaled to
+    /// the balanced `A`): the undamped x, y oscillations and the yaw double
+    /// integrator of the paper's model are marginal.
+    pub stability: Stability,
 }
 
 /// Open-loop characteristics.
@@ -39,6 +44,10 @@ pub struct OpenLoopAnalysis {
     /// Rank of the controllability matrix `[B, AB, ..., A^11 B]` (12 = fully
     /// controllable).
     pub controllability_rank: usize,
+    /// The overall open-loop verdict ([`ambkit_lti::stability::overall`]).
+    pub stability: Stability,
+    /// The tolerances of the verdicts.
+    pub tolerance: StabilityTolerance,
 }
 
 fn lti_err(context: &str) -> impl FnOnce(ambkit_lti::LtiError) -> LevitationError + '_ {
@@ -80,12 +89,8 @@ pub fn open_loop_analysis(
     let b = model.b_matrix();
     let half = 0.5 * core_length;
     let eig = ambkit_lti::eigen::eigen(&a).map_err(lti_err("open-loop eigenvalues"))?;
-    let scale_ref = eig
-        .values
-        .iter()
-        .map(|v| v.norm())
-        .fold(0.0, f64::max)
-        .max(1e-12);
+    let tolerance = StabilityTolerance::for_matrix(&a, &eig.values);
+    let verdicts = classify(&eig.values, &tolerance);
     let mut modes = Vec::with_capacity(12);
     for (k, v) in eig.values.iter().enumerate() {
         let mut best = (0usize, -1.0);
@@ -100,7 +105,8 @@ pub fn open_loop_analysis(
             re: v.re,
             im: v.im,
             axis: POSE_STATES[best.0].1.to_string(),
-            unstable: v.re > 1e-9 * scale_ref,
+            unstable: verdicts[k] == Stability::Unstable,
+            stability: verdicts[k],
         });
     }
     modes.sort_by(|x, y| y.re.total_cmp(&x.re));
@@ -155,6 +161,8 @@ pub fn open_loop_analysis(
         modes,
         unstable_axes,
         controllability_rank,
+        stability: overall(&verdicts),
+        tolerance,
     })
 }
 
@@ -194,8 +202,11 @@ pub struct LqrDesign {
     pub gain: Vec<Vec<f64>>,
     /// Closed-loop eigenvalues `(re, im)`, sorted by descending real part.
     pub closed_loop: Vec<(f64, f64)>,
-    /// True when every closed-loop eigenvalue has a negative real part.
+    /// True when the closed loop is [`Stability::Stable`]: every eigenvalue's
+    /// real part is negative beyond the tolerance of [`ambkit_lti::stability`].
     pub stable: bool,
+    /// The closed-loop verdict (scaled to the balanced `A - B K`).
+    pub stability: Stability,
     /// Relative Riccati residual.
     pub residual: f64,
     /// The weights used.
@@ -250,21 +261,28 @@ pub fn design_lqr(model: &LinearModel, weights: &LqrWeights) -> Result<LqrDesign
             0.0
         }
     });
-    let lqr = ambkit_lti::lqr::lqr(&model.a_matrix(), &model.b_matrix(), &q, &r, None)
-        .map_err(lti_err("LQR design for the LGMSS"))?;
+    let (a, b) = (model.a_matrix(), model.b_matrix());
+    let lqr =
+        ambkit_lti::lqr::lqr(&a, &b, &q, &r, None).map_err(lti_err("LQR design for the LGMSS"))?;
     let mut closed_loop: Vec<(f64, f64)> = lqr
         .closed_loop_eigenvalues
         .iter()
         .map(|c| (c.re, c.im))
         .collect();
     closed_loop.sort_by(|x, y| y.0.total_cmp(&x.0));
-    let stable = closed_loop.iter().all(|c| c.0 < 0.0);
+    let a_cl = &a - &b * &lqr.gain;
+    let stability = overall(&classify(
+        &lqr.closed_loop_eigenvalues,
+        &StabilityTolerance::for_matrix(&a_cl, &lqr.closed_loop_eigenvalues),
+    ));
+    let stable = stability.is_stable();
     Ok(LqrDesign {
         gain: (0..m)
             .map(|i| (0..12).map(|j| lqr.gain[(i, j)]).collect())
             .collect(),
         closed_loop,
         stable,
+        stability,
         residual: lqr.residual,
         weights: weights.clone(),
     })

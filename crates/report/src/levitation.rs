@@ -160,7 +160,7 @@ pub fn open_loop_table(analysis: &OpenLoopAnalysis) -> Result<Table> {
         Column::new("real").unit("1/s"),
         Column::new("imaginary").unit("rad/s"),
         Column::new("dominant axis"),
-        Column::new("stable"),
+        Column::new("stability"),
     ])
     .title("Open-loop eigenvalues")
     .number_format(NumberFormat::significant(6));
@@ -169,7 +169,7 @@ pub fn open_loop_table(analysis: &OpenLoopAnalysis) -> Result<Table> {
             Cell::from(m.re),
             Cell::from(m.im),
             Cell::from(m.axis.as_str()),
-            Cell::from(if m.unstable { "no" } else { "yes" }),
+            Cell::from(m.stability.label()),
         ])?;
     }
     Ok(table)

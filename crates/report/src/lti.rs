@@ -6,6 +6,7 @@ use ambkit_lti::difference_equation::{DifferenceEquation, TustinPolynomials};
 use ambkit_lti::discretize::Discretization;
 use ambkit_lti::eigen::EigenTable;
 use ambkit_lti::margins::StabilityMargins;
+use ambkit_lti::stability::Stability;
 use ambkit_lti::time_response::TimeResponse;
 use faer::Mat;
 
@@ -15,24 +16,26 @@ use crate::plot::{Axis, BodeChannel, BodePlot, Plot, ReferenceLine, Series};
 use crate::table::{Align, Cell, Column, Table};
 
 /// The EIGS table (spec Table 8.3) as two [`Table`]s: real eigenvalues, then
-/// complex pairs. Either may have no rows.
+/// complex pairs. Either may have no rows. The last column is each entry's
+/// verdict, `stable`, `marginal` or `unstable` (the tolerance of
+/// [`ambkit_lti::stability`]).
 ///
 /// # Errors
 /// None in practice; a [`ReportError`](crate::ReportError) would mean a
 /// row/column mismatch inside this function.
 pub fn eigen_tables(table: &EigenTable) -> Result<[Table; 2]> {
-    let yes_no = |stable: bool| Cell::from(if stable { "yes" } else { "no" });
+    let verdict = |s: Stability| Cell::from(s.label());
     let mut real = Table::new([
         Column::new("exponent").unit("1/s").align(Align::Right),
         Column::new("time constant").unit("s").align(Align::Right),
-        Column::new("stable"),
+        Column::new("stability"),
     ])
     .title("Real eigenvalues");
     for mode in &table.real {
         real.push_row([
             Cell::from(mode.exponent),
             mode.time_constant.map_or(Cell::from("inf"), Cell::from),
-            yes_no(mode.stable),
+            verdict(mode.stability),
         ])?;
     }
     let mut complex = Table::new([
@@ -41,7 +44,7 @@ pub fn eigen_tables(table: &EigenTable) -> Result<[Table; 2]> {
         Column::new("log dec"),
         Column::new("frequency").unit("Hz"),
         Column::new("frequency").unit("cpm"),
-        Column::new("stable"),
+        Column::new("stability"),
     ])
     .title("Complex eigenvalues (one per conjugate pair)");
     for mode in &table.complex {
@@ -51,14 +54,55 @@ pub fn eigen_tables(table: &EigenTable) -> Result<[Table; 2]> {
             Cell::from(mode.log_dec),
             Cell::from(mode.frequency),
             Cell::from(mode.cpm),
-            yes_no(mode.stable),
+            verdict(mode.stability),
         ])?;
     }
     Ok([real, complex])
 }
 
+/// The one-line verdict of an EIGS table with its tolerance: `stable: ...`,
+/// `marginal: ...` (entries on the imaginary axis within the tolerance, none
+/// unstable) or `unstable: ...`.
+pub fn stability_verdict(table: &EigenTable) -> String {
+    let count = |s: Stability| {
+        table.real.iter().filter(|m| m.stability == s).count()
+            + table.complex.iter().filter(|m| m.stability == s).count()
+    };
+    let entries = |n: usize| format!("{n} table entr{}", if n == 1 { "y" } else { "ies" });
+    let tol = NumberFormat::significant(3).format(table.tolerance.boundary);
+    if table.discrete {
+        return match table.stability {
+            Stability::Stable => {
+                format!("stable: every eigenvalue is inside the unit circle (|z| < 1 - {tol})")
+            }
+            Stability::Marginal => format!(
+                "marginal: {} on the unit circle within the tolerance ||z| - 1| <= {tol}, none unstable",
+                entries(count(Stability::Marginal))
+            ),
+            Stability::Unstable => format!(
+                "unstable: {} outside the unit circle (|z| > 1 + {tol})",
+                entries(count(Stability::Unstable))
+            ),
+        };
+    }
+    match table.stability {
+        Stability::Stable => format!(
+            "stable: every eigenvalue has a negative real part (beyond the tolerance {tol} 1/s)"
+        ),
+        Stability::Marginal => format!(
+            "marginal: {} on the imaginary axis within the tolerance |Re| <= {tol} 1/s (undamped or integrating), none unstable",
+            entries(count(Stability::Marginal))
+        ),
+        Stability::Unstable => format!(
+            "unstable: {} with a positive real part beyond the tolerance {tol} 1/s",
+            entries(count(Stability::Unstable))
+        ),
+    }
+}
+
 /// The EIGS table as terminal text: the non-empty tables of
-/// [`eigen_tables`] separated by a blank line, then a one-line verdict.
+/// [`eigen_tables`] separated by a blank line, then the verdict of
+/// [`stability_verdict`].
 ///
 /// # Errors
 /// As [`eigen_tables`].
@@ -70,17 +114,11 @@ pub fn eigen_table_text(table: &EigenTable) -> Result<String> {
             out.push('\n');
         }
     }
-    let unstable = table.real.iter().filter(|m| !m.stable).count()
-        + table.complex.iter().filter(|m| !m.stable).count();
     if table.real.is_empty() && table.complex.is_empty() {
         out.push_str("no eigenvalues (the system has no states)\n");
-    } else if table.stable {
-        out.push_str("stable: every eigenvalue has a negative real part\n");
     } else {
-        out.push_str(&format!(
-            "unstable: {unstable} table entr{} with a non-negative real part\n",
-            if unstable == 1 { "y" } else { "ies" }
-        ));
+        out.push_str(&stability_verdict(table));
+        out.push('\n');
     }
     Ok(out)
 }
@@ -398,17 +436,20 @@ mod tests {
 
     #[test]
     fn eigen_table_text_lists_both_kinds_and_the_verdict() {
-        let table = EigenTable {
+        use ambkit_lti::stability::StabilityTolerance;
+        let mut table = EigenTable {
             real: vec![
                 RealMode {
                     exponent: 0.0,
                     time_constant: None,
                     stable: false,
+                    stability: Stability::Marginal,
                 },
                 RealMode {
                     exponent: -2.0,
                     time_constant: Some(0.5),
                     stable: true,
+                    stability: Stability::Stable,
                 },
             ],
             complex: vec![ComplexMode {
@@ -418,29 +459,46 @@ mod tests {
                 frequency: 15.9155,
                 cpm: 954.93,
                 stable: true,
+                stability: Stability::Stable,
             }],
+            discrete: false,
             stable: false,
+            stability: Stability::Marginal,
+            tolerance: StabilityTolerance::from_scale(100.0),
         };
         let text = eigen_table_text(&table).unwrap();
         let expected = "\
 Real eigenvalues
-exponent [1/s]  time constant [s]  stable
---------------  -----------------  ------
-             0                inf  no
-            -2                0.5  yes
+exponent [1/s]  time constant [s]  stability
+--------------  -----------------  ---------
+             0                inf  marginal
+            -2                0.5  stable
 
 Complex eigenvalues (one per conjugate pair)
-real [1/s]  imaginary [rad/s]    log dec  frequency [Hz]  frequency [cpm]  stable
-----------  -----------------  ---------  --------------  ---------------  ------
-        -1                100  0.0628319         15.9155           954.93  yes
+real [1/s]  imaginary [rad/s]    log dec  frequency [Hz]  frequency [cpm]  stability
+----------  -----------------  ---------  --------------  ---------------  ---------
+        -1                100  0.0628319         15.9155           954.93  stable
 
-unstable: 1 table entry with a non-negative real part
+marginal: 1 table entry on the imaginary axis within the tolerance |Re| <= 2.22e-11 1/s (undamped or integrating), none unstable
 ";
         assert_eq!(text, expected);
+        table.real[0] = RealMode {
+            exponent: 0.5,
+            time_constant: Some(-2.0),
+            stable: false,
+            stability: Stability::Unstable,
+        };
+        table.stability = Stability::Unstable;
+        assert!(eigen_table_text(&table).unwrap().ends_with(
+            "unstable: 1 table entry with a positive real part beyond the tolerance 2.22e-11 1/s\n"
+        ));
         let empty = EigenTable {
             real: Vec::new(),
             complex: Vec::new(),
+            discrete: false,
             stable: true,
+            stability: Stability::Stable,
+            tolerance: StabilityTolerance::from_scale(0.0),
         };
         assert_eq!(
             eigen_table_text(&empty).unwrap(),

@@ -69,7 +69,8 @@ pub struct BandwidthPoint {
     pub leading: Vec<ClosedLoopRoot>,
     /// The largest real part of all closed-loop roots, 1/s.
     pub max_real: f64,
-    /// True when every root has a negative real part.
+    /// True when every root has a negative real part beyond the tolerance of
+    /// [`ambkit_lti::stability`] (a marginal loop is not stable).
     pub stable: bool,
 }
 
@@ -142,6 +143,10 @@ where
 {
     let cl = build(pole_hz)?;
     let eig = ambkit_lti::eigen::eigenvalues(cl.system.a())?;
+    let stability = ambkit_lti::stability::overall(&ambkit_lti::stability::classify(
+        &eig,
+        &ambkit_lti::stability::StabilityTolerance::for_matrix(cl.system.a(), &eig),
+    ));
     let mut roots: Vec<Complex64> = eig.into_iter().filter(|l| l.im >= 0.0).collect();
     roots.sort_by(|a, b| b.re.total_cmp(&a.re));
     let max_real = roots.first().map_or(f64::NEG_INFINITY, |l| l.re);
@@ -149,7 +154,7 @@ where
         pole_hz,
         leading: roots.iter().take(modes).map(|&l| root(l)).collect(),
         max_real,
-        stable: max_real < 0.0,
+        stable: stability.is_stable(),
     })
 }
 

@@ -24,6 +24,7 @@
 //! working precision (an undamped rotor exactly at a natural frequency) is an error
 //! naming the speed, never an infinite or NaN response.
 
+use ambkit_lti::stability::{StabilityTolerance, classify};
 use std::f64::consts::PI;
 
 use faer::linalg::solvers::Solve;
@@ -672,17 +673,22 @@ pub struct ClosedLoopUnbalanceOptions {
     pub gyroscopics: Gyroscopics,
 }
 
-/// Formats the unstable eigenvalues of `a` (one per conjugate pair).
+/// The eigenvalues of `a` that are not stable with the tolerance of
+/// [`ambkit_lti::stability`] (unstable or marginal), one per conjugate pair.
 pub(crate) fn unstable_modes(a: &Mat<f64>) -> Result<Vec<Complex64>> {
     let eig = ambkit_lti::eigen::eigenvalues(a)?;
+    let verdicts = classify(&eig, &StabilityTolerance::for_matrix(a, &eig));
     Ok(eig
         .into_iter()
-        .filter(|l| l.re >= 0.0 && l.im >= 0.0)
+        .zip(verdicts)
+        .filter(|(l, v)| !v.is_stable() && l.im >= 0.0)
+        .map(|(l, _)| l)
         .collect())
 }
 
-/// An error saying that the closed loop is unstable, listing its unstable modes, when
-/// `a` has an eigenvalue with a non-negative real part.
+/// An error saying that the closed loop is not stable, listing its unstable and
+/// marginal modes, when `a` has an eigenvalue whose real part is not negative
+/// beyond the tolerance of [`ambkit_lti::stability`].
 pub(crate) fn require_stable(a: &Mat<f64>, what: &str) -> Result<()> {
     let bad = unstable_modes(a)?;
     if bad.is_empty() {
@@ -712,7 +718,7 @@ pub(crate) fn require_stable(a: &Mat<f64>, what: &str) -> Result<()> {
     Err(RotorError::Component {
         element: "closed loop".into(),
         problem: format!(
-            "it is unstable, so {what} is meaningless; unstable modes (Re >= 0): {}{more}",
+            "it is unstable, so {what} is meaningless; unstable or marginal modes (Re >= 0 within the tolerance of ambkit_lti::stability): {}{more}",
             list.join(", ")
         ),
     })

@@ -2,6 +2,7 @@
 //! rank, the LQR gain with the file's weights and the closed-loop eigenvalues.
 
 use ambkit_levitation::{LqrDesign, OpenLoopAnalysis, design_lqr, open_loop_analysis};
+use ambkit_lti::stability::Stability;
 use ambkit_report::levitation as render;
 use serde::Serialize;
 
@@ -27,6 +28,12 @@ struct ControlOutput {
     lqr_gain: Vec<Vec<f64>>,
     closed_loop: Vec<ComplexJson>,
     closed_loop_stable: bool,
+    /// `"stable"`, `"marginal"` or `"unstable"`.
+    closed_loop_stability: Stability,
+    /// The open loop's verdict.
+    open_loop_stability: Stability,
+    /// `|Re| <= this` (1/s) is marginal in the open loop.
+    marginal_tolerance_per_s: f64,
     riccati_residual: f64,
 }
 
@@ -36,6 +43,8 @@ struct ModeJson {
     im: f64,
     axis: String,
     unstable: bool,
+    /// `"stable"`, `"marginal"` or `"unstable"`.
+    stability: Stability,
 }
 
 /// One sentence on the design.
@@ -45,16 +54,35 @@ pub fn verdict(ol: &OpenLoopAnalysis, design: &LqrDesign) -> String {
         .iter()
         .map(|c| c.0)
         .fold(f64::NEG_INFINITY, f64::max);
-    format!(
-        "Open loop: {} unstable axes ({}); controllability rank {} of 12. LQR closed loop {} (largest real part {} 1/s).",
-        ol.unstable_axes.len(),
-        if ol.unstable_axes.is_empty() {
+    let mut marginal: Vec<&str> = Vec::new();
+    for m in ol
+        .modes
+        .iter()
+        .filter(|m| m.stability == Stability::Marginal)
+    {
+        if !marginal.contains(&m.axis.as_str()) {
+            marginal.push(&m.axis);
+        }
+    }
+    let list = |v: Vec<&str>| {
+        if v.is_empty() {
             "none".to_string()
         } else {
-            ol.unstable_axes.join(", ")
-        },
+            v.join(", ")
+        }
+    };
+    format!(
+        "Open loop: {} unstable axes ({}); marginal (undamped or integrating, |Re| <= {} 1/s): {}; controllability rank {} of 12. LQR closed loop {} (largest real part {} 1/s).",
+        ol.unstable_axes.len(),
+        list(ol.unstable_axes.iter().map(String::as_str).collect()),
+        ambkit_report::NumberFormat::significant(3).format(ol.tolerance.boundary),
+        list(marginal),
         ol.controllability_rank,
-        if design.stable { "stable" } else { "UNSTABLE" },
+        match design.stability {
+            Stability::Stable => "stable",
+            Stability::Marginal => "MARGINAL",
+            Stability::Unstable => "UNSTABLE",
+        },
         fmt(slowest),
     )
 }
@@ -78,6 +106,7 @@ pub fn run(args: &LgmssControlArgs) -> Result<(), CliError> {
                     im: m.im,
                     axis: m.axis.clone(),
                     unstable: m.unstable,
+                    stability: m.stability,
                 })
                 .collect(),
             unstable_axes: ol.unstable_axes.clone(),
@@ -94,6 +123,9 @@ pub fn run(args: &LgmssControlArgs) -> Result<(), CliError> {
                 .map(|&(re, im)| ComplexJson { re, im })
                 .collect(),
             closed_loop_stable: design.stable,
+            closed_loop_stability: design.stability,
+            open_loop_stability: ol.stability,
+            marginal_tolerance_per_s: ol.tolerance.boundary,
             riccati_residual: design.residual,
         });
     }

@@ -6,6 +6,7 @@
 
 use ambkit_levitation::{CurrentWeighting, ExactModel, VolumeQuadrature};
 use ambkit_lti::eigen::EigenTable;
+use ambkit_lti::stability::{Stability, classify};
 use ambkit_report::levitation as render;
 use ambkit_report::{Cell, Column, NumberFormat, Table};
 use serde::Serialize;
@@ -48,6 +49,13 @@ struct ModelOutput {
     b: Vec<Vec<f64>>,
     eigenvalues: Vec<ComplexJson>,
     stable: bool,
+    /// `"stable"`, `"marginal"` or `"unstable"` (the open loop of a levitated
+    /// magnet is unstable; the paper's undamped x, y and yaw are marginal).
+    stability: Stability,
+    /// Per entry of `eigenvalues`, its verdict.
+    eigenvalue_stability: Vec<Stability>,
+    /// `|Re| <= this` (1/s) is marginal.
+    marginal_tolerance_per_s: f64,
     mass_kg: f64,
     moment_A_m2: f64,
     inertia_kg_m2: [f64; 3],
@@ -233,7 +241,7 @@ pub fn run(args: &LgmssModelArgs) -> Result<(), CliError> {
         None => model.linear_model(yaw)?,
     };
     let values = super::eigenvalues(&lin)?;
-    let table = EigenTable::from_eigenvalues(&values)?;
+    let table = EigenTable::from_matrix_eigenvalues(&lin.a_matrix(), &values)?;
     let wrench = exact
         .as_ref()
         .map_or_else(|| lin.equilibrium_wrench(), |x| x.equilibrium_wrench);
@@ -272,6 +280,9 @@ pub fn run(args: &LgmssModelArgs) -> Result<(), CliError> {
                 .map(|v| ComplexJson { re: v.re, im: v.im })
                 .collect(),
             stable: table.stable,
+            stability: table.stability,
+            eigenvalue_stability: classify(&values, &table.tolerance),
+            marginal_tolerance_per_s: table.tolerance.boundary,
             mass_kg: lin.mass,
             moment_A_m2: lin.moment,
             inertia_kg_m2: lin.inertia,
@@ -348,10 +359,14 @@ pub fn run(args: &LgmssModelArgs) -> Result<(), CliError> {
         text.push('\n');
     }
     text.push_str(&ambkit_report::lti::eigen_table_text(&table)?);
-    text.push_str(if table.stable {
-        "\nOpen loop: stable.\n"
-    } else {
-        "\nOpen loop: unstable (as expected for a levitated magnet; see `ambkit lgmss control`).\n"
+    text.push_str(match table.stability {
+        Stability::Stable => "\nOpen loop: stable.\n",
+        Stability::Marginal => {
+            "\nOpen loop: marginal (undamped or integrating axes, none growing; see `ambkit lgmss control`).\n"
+        }
+        Stability::Unstable => {
+            "\nOpen loop: unstable (as expected for a levitated magnet; see `ambkit lgmss control`).\n"
+        }
     });
     print(&text)
 }

@@ -1,6 +1,8 @@
 //! `ambkit lti eig FILE`: balanced eigenvalues of A in the EIGS table form (spec Table 8.3).
 
+use ambkit_lti::Timebase;
 use ambkit_lti::eigen::{EigenTable, eigenvalues};
+use ambkit_lti::stability::Stability;
 use serde::Serialize;
 
 use crate::args::EigArgs;
@@ -14,6 +16,12 @@ struct EigOutput<'a> {
     states: usize,
     eigenvalues: Vec<Complex>,
     stable: bool,
+    /// `"stable"`, `"marginal"` or `"unstable"`.
+    stability: Stability,
+    /// Continuous time: the real-part tolerance (1/s); discrete time: the
+    /// tolerance on `|z| - 1`.
+    marginal_tolerance: f64,
+    timebase: &'static str,
     table: &'a EigenTable,
 }
 
@@ -28,7 +36,13 @@ pub fn run(args: &EigArgs) -> Result<(), CliError> {
     let model = super::load(&args.file)?;
     let sys = model.to_state_space()?;
     let values = eigenvalues(sys.a())?;
-    let table = EigenTable::from_eigenvalues(&values)?;
+    // A discrete model is judged on the unit circle, not on the real part.
+    let discrete = matches!(sys.timebase(), Timebase::Discrete { .. });
+    let table = if discrete {
+        EigenTable::discrete(sys.a(), &values)?
+    } else {
+        EigenTable::from_matrix_eigenvalues(sys.a(), &values)?
+    };
     if let Some(path) = &args.plot {
         let svg = ambkit_report::lti::pole_map_svg(
             &format!("Eigenvalues: {}", model.display_name()),
@@ -45,6 +59,9 @@ pub fn run(args: &EigArgs) -> Result<(), CliError> {
                 .map(|v| Complex { re: v.re, im: v.im })
                 .collect(),
             stable: table.stable,
+            stability: table.stability,
+            marginal_tolerance: table.tolerance.boundary,
+            timebase: if discrete { "discrete" } else { "continuous" },
             table: &table,
         });
     }

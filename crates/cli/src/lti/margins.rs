@@ -3,6 +3,7 @@
 use ambkit_lti::eigen::eigenvalues;
 use ambkit_lti::interconnect::{FeedbackSign, feedback};
 use ambkit_lti::margins::{StabilityMargins, margins};
+use ambkit_lti::stability::{Stability, StabilityTolerance, classify, classify_discrete, overall};
 use ambkit_lti::{StateSpace, Timebase};
 use faer::Mat;
 use serde::Serialize;
@@ -25,22 +26,28 @@ struct MarginsOutput<'a> {
 
 /// Counts open-loop poles strictly inside the right half plane (outside the unit
 /// circle), which the Nyquist criterion must see encircled, and checks that every
-/// closed-loop eigenvalue is strictly stable. Poles on the stability boundary
-/// (integrators) are not counted: the Nyquist contour is indented around them.
+/// closed-loop eigenvalue is strictly stable, both with the tolerance of
+/// [`ambkit_lti::stability`]. Poles on the stability boundary (integrators,
+/// marginal within the tolerance) are not counted: the Nyquist contour is
+/// indented around them.
 fn loop_stability(sys: &StateSpace) -> Result<(usize, bool), CliError> {
     let timebase = sys.timebase();
-    // Distance beyond the boundary, positive outside.
-    let excess = |p: &num_complex::Complex64| match timebase {
-        Timebase::Continuous => p.re,
-        Timebase::Discrete { .. } => p.norm() - 1.0,
+    let verdicts = |a: &Mat<f64>| -> Result<Vec<Stability>, CliError> {
+        let values = eigenvalues(a)?;
+        Ok(match timebase {
+            Timebase::Continuous => classify(&values, &StabilityTolerance::for_matrix(a, &values)),
+            Timebase::Discrete { .. } => {
+                classify_discrete(&values, &StabilityTolerance::discrete(Some(a), &values))
+            }
+        })
     };
-    let open = eigenvalues(sys.a())?;
-    let scale = open.iter().map(|p| p.norm()).fold(1.0, f64::max);
-    let boundary = 1e-12 * scale;
-    let open_unstable = open.iter().filter(|p| excess(p) > boundary).count();
+    let open_unstable = verdicts(sys.a())?
+        .iter()
+        .filter(|v| **v == Stability::Unstable)
+        .count();
     let unity = StateSpace::static_gain(Mat::from_fn(1, 1, |_, _| 1.0))?.with_timebase(timebase);
     let closed = feedback(sys, &unity, FeedbackSign::Negative)?;
-    let closed_stable = eigenvalues(closed.a())?.iter().all(|p| excess(p) < 0.0);
+    let closed_stable = overall(&verdicts(closed.a())?).is_stable();
     Ok((open_unstable, closed_stable))
 }
 

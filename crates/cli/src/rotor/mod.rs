@@ -197,6 +197,15 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// `text` with its first letter upper-case.
+pub fn capitalized(text: &str) -> String {
+    let mut c = text.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect::<String>() + ".",
+        None => String::new(),
+    }
+}
+
 /// A number with 6 significant digits.
 pub fn fmt(v: f64) -> String {
     ambkit_report::NumberFormat::significant(6).format(v)
@@ -281,11 +290,7 @@ pub fn report_section(model: &RotorModel) -> Result<ambkit_report::Section, CliE
             eig = eig.table(t);
         }
     }
-    eig = eig.paragraph(if table.stable {
-        "Stable: every closed-loop eigenvalue has a negative real part."
-    } else {
-        "Unstable: at least one closed-loop eigenvalue has a non-negative real part."
-    });
+    eig = eig.paragraph(capitalized(&ambkit_report::lti::stability_verdict(&table)));
     section = section.subsection(eig);
     if let Some(c) = model.controllers.iter().find(|c| c.output.ends_with(".x")) {
         let (t, input, output) = crate::system::poles_zeros::table(model, &c.output, &c.input)?;

@@ -18,8 +18,12 @@ pub struct StabilityOutput {
     pub speed_rpm: f64,
     /// Closed-loop states.
     pub states: usize,
-    /// True when every eigenvalue has a negative real part.
+    /// True when every eigenvalue has a negative real part beyond the tolerance.
     pub stable: bool,
+    /// `"stable"`, `"marginal"` or `"unstable"` ([`ambkit_lti::stability`]).
+    pub stability: ambkit_lti::stability::Stability,
+    /// The tolerance of the verdicts: `|Re| <= this` (1/s) is marginal.
+    pub marginal_tolerance_per_s: f64,
     /// Real eigenvalues, least stable first.
     pub real: Vec<RealJson>,
     /// Complex pairs (one each), by frequency.
@@ -31,8 +35,10 @@ pub struct StabilityOutput {
 pub struct RealJson {
     /// The eigenvalue, 1/s.
     pub exponent: f64,
-    /// `-1 / exponent`, s (`null` for 0).
+    /// `-1 / exponent`, s (`null` for a marginal exponent).
     pub time_constant_s: Option<f64>,
+    /// The entry's verdict.
+    pub stability: ambkit_lti::stability::Stability,
 }
 
 /// A complex pair.
@@ -48,6 +54,8 @@ pub struct ComplexJson {
     pub hz: f64,
     /// Damped frequency, cycles per minute.
     pub cpm: f64,
+    /// The pair's verdict.
+    pub stability: ambkit_lti::stability::Stability,
 }
 
 /// The JSON form of an EIGS table.
@@ -57,12 +65,15 @@ pub fn output(model: String, speed: f64, states: usize, table: &EigenTable) -> S
         speed_rpm: crate::rotor::rpm(speed),
         states,
         stable: table.stable,
+        stability: table.stability,
+        marginal_tolerance_per_s: table.tolerance.boundary,
         real: table
             .real
             .iter()
             .map(|r| RealJson {
                 exponent: r.exponent,
                 time_constant_s: r.time_constant,
+                stability: r.stability,
             })
             .collect(),
         complex: table
@@ -74,6 +85,7 @@ pub fn output(model: String, speed: f64, states: usize, table: &EigenTable) -> S
                 log_dec: c.log_dec,
                 hz: c.frequency,
                 cpm: c.cpm,
+                stability: c.stability,
             })
             .collect(),
     }

@@ -147,6 +147,7 @@ fn entry(
         // `dlqr` fails).
         design.gain = discrete_gain(&lin, weights, ts, delay)?;
         design.stable = true;
+        design.stability = ambkit_lti::stability::Stability::Stable;
     }
     let core = system.core();
     let vmc = core.moment() * core.c_z();
