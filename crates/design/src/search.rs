@@ -495,7 +495,13 @@ pub struct SearchOutcome {
     pub rejections: Vec<RejectionCount>,
     /// The objective minimized.
     pub objective: Objective,
-    /// The best design (ties: lowest index).
+    /// The best design. With a Pareto pair ([`SearchOptions::pareto`]), ties in
+    /// the objective go to the design that is better in the pair's other
+    /// objective, then in the remaining objectives in [`Objective::ALL`] order,
+    /// then to the lowest index: a lexicographic minimum, so the best design is
+    /// never dominated (in the pair) by another of the same objective value, and
+    /// it is the front's first design. Without a pair, ties go to the lowest
+    /// index. Either way the result does not depend on the thread count.
     pub best: SearchedDesign,
     /// The Pareto front, when asked for.
     pub pareto: Option<ParetoFront>,
@@ -506,8 +512,28 @@ pub struct SearchOutcome {
 struct Tally {
     rejections: HashMap<Rejection, usize>,
     feasible: usize,
-    best: Option<(f64, usize)>,
+    best: Option<(TieKey, usize)>,
     points: Vec<(usize, [f64; 2])>,
+}
+
+/// The values compared (lexicographically, with the candidate index last) to
+/// pick the best design: the searched objective, then with a Pareto pair the
+/// pair's other objective and the rest in [`Objective::ALL`] order; unused
+/// slots are 0 (see [`SearchOutcome::best`]).
+type TieKey = [f64; 6];
+
+/// The objectives of a [`TieKey`] for `options`: the searched one alone
+/// without a Pareto pair, else all six in tie-breaking order.
+fn tie_order(options: &SearchOptions) -> Vec<Objective> {
+    let mut order = vec![options.objective];
+    if let Some(pair) = options.pareto {
+        for o in pair.into_iter().chain(Objective::ALL) {
+            if !order.contains(&o) {
+                order.push(o);
+            }
+        }
+    }
+    order
 }
 
 impl Tally {
@@ -522,9 +548,18 @@ impl Tally {
     }
 }
 
-fn better(a: Option<(f64, usize)>, b: Option<(f64, usize)>) -> Option<(f64, usize)> {
+fn better(a: Option<(TieKey, usize)>, b: Option<(TieKey, usize)>) -> Option<(TieKey, usize)> {
     match (a, b) {
-        (Some(x), Some(y)) => Some(if (y.0, y.1) < (x.0, x.1) { y } else { x }),
+        (Some(x), Some(y)) => {
+            let order =
+                x.0.iter()
+                    .zip(&y.0)
+                    .map(|(p, q)| q.total_cmp(p))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+                    .then(y.1.cmp(&x.1));
+            Some(if order.is_lt() { y } else { x })
+        }
         (x, None) => x,
         (None, y) => y,
     }
@@ -597,13 +632,16 @@ impl Sweep<'_> {
 
     fn run_chunk(&self, start: usize, end: usize) -> Tally {
         let mut t = Tally::default();
-        let objective = self.options.objective;
+        let order = tie_order(self.options);
         for index in start..end {
             match self.evaluate(index) {
                 Ok((_, _, m)) => {
                     t.feasible += 1;
-                    let v = objective.value(&m);
-                    t.best = better(t.best, Some((v, index)));
+                    let mut key = [0.0; 6];
+                    for (k, o) in key.iter_mut().zip(&order) {
+                        *k = o.value(&m);
+                    }
+                    t.best = better(t.best, Some((key, index)));
                     if let Some([a, b]) = self.options.pareto {
                         t.points.push((index, [a.value(&m), b.value(&m)]));
                     }

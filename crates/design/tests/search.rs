@@ -306,3 +306,42 @@ fn bad_search_inputs_are_clear_errors() {
     let e = design(&req(), &c, &catalog()).unwrap_err();
     assert!(e.to_string().contains("iron_ratio"), "{e}");
 }
+
+/// Issue 11, item 11: with a Pareto pair, a tie in the objective goes to the design
+/// that dominates in the pair: the best-weight design has the least kVA of every
+/// feasible design of its weight, so it is the front's first design (it was a
+/// 16.8 kVA design beside a 14.4 kVA one of the same weight), whatever the thread
+/// count.
+#[test]
+fn issue_11_objective_ties_go_to_the_dominating_design() {
+    let base = DesignChoices::section_5_3();
+    let space = space();
+    let options = SearchOptions {
+        objective: Objective::Weight,
+        pareto: Some([Objective::Weight, Objective::Kva]),
+        ..SearchOptions::default()
+    };
+    let out = search(&req(), &space, &base, &catalog(), &options, &|_| {}).unwrap();
+    let all = brute_force(&space, &base);
+    let w = out.best.metrics.weight;
+    let ties: Vec<&(usize, DesignMetrics)> = all.iter().filter(|(_, m)| m.weight == w).collect();
+    println!("{} designs share the best weight {w} kg", ties.len());
+    for (i, m) in &ties {
+        assert!(
+            out.best.metrics.total_kva <= m.total_kva,
+            "candidate {i} has the best weight and {} kVA < {}",
+            m.total_kva,
+            out.best.metrics.total_kva
+        );
+    }
+    let front = out.pareto.unwrap();
+    assert_eq!(front.designs[0].index, out.best.index);
+    // Ties in both weight and kVA fall to the remaining objectives, then the index.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| search(&req(), &space, &base, &catalog(), &options, &|_| {}))
+        .unwrap();
+    assert_eq!(one.best.index, out.best.index);
+}
