@@ -83,8 +83,9 @@ impl CliError {
             CliError::Rotor(e) => match e {
                 ambkit_rotor::RotorError::MassNotPositiveDefinite { .. }
                 | ambkit_rotor::RotorError::Singular { .. }
-                | ambkit_rotor::RotorError::NoConvergence { .. }
-                | ambkit_rotor::RotorError::Lti(_) => 1,
+                | ambkit_rotor::RotorError::NoConvergence { .. } => 1,
+                ambkit_rotor::RotorError::Lti(ambkit_lti::LtiError::TooLarge { .. }) => 2,
+                ambkit_rotor::RotorError::Lti(_) => 1,
                 _ => 2,
             },
             CliError::Design(e) => match e {

@@ -216,7 +216,7 @@ impl RotorModel {
                 )?;
                 StructuralModel::reduced(&self.rotor, &red).with_modal_damping(self.modal_damping)
             }
-            None => Ok(StructuralModel::full(&self.rotor, speed)),
+            None => StructuralModel::full(&self.rotor, speed),
         }
     }
 

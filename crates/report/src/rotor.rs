@@ -88,7 +88,8 @@ pub fn pole_zero_table(title: &str, table: &PoleZeroTable) -> Result<Table> {
         };
         out.push_row([
             Cell::from(row.hz),
-            Cell::from(row.damping_percent),
+            row.damping_percent
+                .map_or(Cell::from("undefined"), Cell::from),
             Cell::from(pole),
             Cell::from(zero),
         ])?;
@@ -317,7 +318,7 @@ mod tests {
     fn table() -> PoleZeroTable {
         let row = |hz: f64, kind| PoleZeroRow {
             hz,
-            damping_percent: 0.5,
+            damping_percent: Some(0.5),
             kind,
             re: -0.005 * 2.0 * PI * hz,
             im: 2.0 * PI * hz,

@@ -139,6 +139,33 @@ pub fn campbell(rotor: &Rotor, speeds: &[f64], options: &CampbellOptions) -> Res
             valid: ">= 1".into(),
         });
     }
+    // A rotor with n free DOFs has n conjugate pairs at most.
+    let n = rotor.free_dofs().len();
+    if options.count > n {
+        return Err(RotorError::InvalidOption {
+            option: "count",
+            value: options.count as f64,
+            valid: format!(
+                "at most {n}: the rotor has {n} free DOFs, so at most {n} whirl modes (conjugate pairs)"
+            ),
+        });
+    }
+    // Every speed keeps the shapes of count + margin modes until tracked.
+    let shape_bytes = (rotor.ndof() as u64)
+        .saturating_mul(std::mem::size_of::<Complex64>() as u64 + 8)
+        .saturating_add(std::mem::size_of::<DampedMode>() as u64);
+    crate::error::check_memory(
+        &format!(
+            "the Campbell diagram over {} speeds with {} modes each",
+            speeds.len(),
+            per_speed.count
+        ),
+        rotor.ndof(),
+        rotor.shaft().len(),
+        shape_bytes
+            .saturating_mul(per_speed.count as u64)
+            .saturating_mul(speeds.len() as u64),
+    )?;
     let k = options.count;
     let mut out = Campbell {
         speeds: speeds.to_vec(),
@@ -159,8 +186,21 @@ pub fn campbell(rotor: &Rotor, speeds: &[f64], options: &CampbellOptions) -> Res
         .map(|segment| segment_modes(rotor, segment, &per_speed, options.mac_threshold))
         .collect();
     let mut previous: Vec<DampedMode> = Vec::new();
+    let mut at = speeds.iter();
     for segment in segments {
-        for modes in segment? {
+        for (modes, &speed) in segment?.into_iter().zip(&mut at) {
+            if modes.len() < k {
+                return Err(RotorError::InvalidOption {
+                    option: "count",
+                    value: k as f64,
+                    valid: format!(
+                        "at most {}: the rotor has {} whirl modes with |lambda| above {} rad/s at {speed} rad/s (rigid-body modes below it are dropped)",
+                        modes.len(),
+                        modes.len(),
+                        options.min_magnitude
+                    ),
+                });
+            }
             track(&mut out, &mut previous, modes, k, options.mac_threshold);
         }
     }

@@ -68,10 +68,13 @@ pub struct StructuralModel {
 
 impl StructuralModel {
     /// The full finite-element model of `rotor` at `speed` (rad/s).
-    pub fn full(rotor: &Rotor, speed: f64) -> Self {
-        let mat = rotor.matrices(speed);
+    ///
+    /// Errors with [`RotorError::TooLarge`] when its dense matrices would exceed
+    /// the memory limit ([`Rotor::matrices`]).
+    pub fn full(rotor: &Rotor, speed: f64) -> Result<Self> {
+        let mat = rotor.matrices(speed)?;
         let n = mat.free.len();
-        Self {
+        Ok(Self {
             speed,
             m: mat.m,
             k: mat.k,
@@ -81,7 +84,7 @@ impl StructuralModel {
             free: mat.free,
             node_positions: rotor.node_positions().to_vec(),
             modal_frequencies: None,
-        }
+        })
     }
 
     /// The modally reduced model ([`crate::modal_reduction`] of `rotor`).
@@ -590,8 +593,9 @@ pub enum PoleZeroKind {
 pub struct PoleZeroRow {
     /// Natural frequency `|lambda| / 2 pi`, Hz.
     pub hz: f64,
-    /// Damping ratio `-Re lambda / |lambda|`, percent (0 for a root at the origin).
-    pub damping_percent: f64,
+    /// Damping ratio `-Re lambda / |lambda|`, percent; `None` (JSON `null`) for a
+    /// root at the origin, whose damping is undefined.
+    pub damping_percent: Option<f64>,
     /// Pole or zero.
     pub kind: PoleZeroKind,
     /// Real part of the root, rad/s.
@@ -623,31 +627,45 @@ pub struct PoleZeroTable {
     pub violations: Vec<InterlacingViolation>,
 }
 
+/// The rows of the roots in the upper half plane (one per conjugate pair). A root
+/// within the cluster tolerance of [`ambkit_lti::stability`] of the origin
+/// (`|lambda| <= sqrt(1000 eps)` times the largest `|lambda|`, the splitting of a
+/// double zero: rigid-body modes) is reported at the origin, 0 Hz with undefined
+/// damping, one row per two such roots (a double root is one pair), rounded up.
 fn rows_of(roots: &[Complex64], kind: PoleZeroKind) -> Vec<PoleZeroRow> {
     let scale = roots
         .iter()
         .map(|r| r.norm())
         .fold(0.0_f64, f64::max)
         .max(1e-300);
-    roots
-        .iter()
-        .filter(|r| r.im >= -1e-12 * scale - 1e-12)
-        .filter(|r| !(r.im.abs() > 1e-12 * scale && r.im < 0.0))
-        .map(|&root| {
-            let w = root.norm();
-            PoleZeroRow {
-                hz: w / (2.0 * PI),
-                damping_percent: if w > 1e-9 * scale {
-                    -100.0 * root.re / w
-                } else {
-                    0.0
-                },
-                kind,
-                re: root.re,
-                im: root.im,
-            }
-        })
-        .collect()
+    let origin = ambkit_lti::stability::StabilityTolerance::from_scale(scale).cluster;
+    let at_origin = roots.iter().filter(|r| r.norm() <= origin).count();
+    let zero = PoleZeroRow {
+        hz: 0.0,
+        damping_percent: None,
+        kind,
+        re: 0.0,
+        im: 0.0,
+    };
+    let mut rows = vec![zero; at_origin.div_ceil(2)];
+    rows.extend(
+        roots
+            .iter()
+            .filter(|r| r.norm() > origin)
+            .filter(|r| r.im >= -1e-12 * scale - 1e-12)
+            .filter(|r| !(r.im.abs() > 1e-12 * scale && r.im < 0.0))
+            .map(|&root| {
+                let w = root.norm();
+                PoleZeroRow {
+                    hz: w / (2.0 * PI),
+                    damping_percent: Some(-100.0 * root.re / w),
+                    kind,
+                    re: root.re,
+                    im: root.im,
+                }
+            }),
+    );
+    rows
 }
 
 /// The plant transfer function of one plane from the actuator's force to the sensor's

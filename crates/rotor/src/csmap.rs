@@ -173,8 +173,16 @@ pub fn critical_speed_map(
         .filter(|&d| d % DOFS_PER_NODE == t || d % DOFS_PER_NODE == r)
         .collect();
     let n = dofs.len();
-    let m_full = rotor.mass();
-    let k_full = rotor.shaft_stiffness();
+    // Two global matrices; M, K0 and, per rayon thread, K and the eigenproblem's five.
+    let threads = rayon::current_num_threads() as u64;
+    rotor.check_dense(
+        "the critical speed map",
+        rotor.ndof(),
+        2,
+        ambkit_lti::memory::dense_bytes(n, n).saturating_mul(2 + 6 * threads),
+    )?;
+    let m_full = rotor.mass()?;
+    let k_full = rotor.shaft_stiffness()?;
     let m = Mat::from_fn(n, n, |i, j| m_full[(dofs[i], dofs[j])]);
     let k0 = Mat::from_fn(n, n, |i, j| {
         0.5 * (k_full[(dofs[i], dofs[j])] + k_full[(dofs[j], dofs[i])])

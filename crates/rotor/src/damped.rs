@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use crate::banded::BandLu;
 use crate::element::{X, Y};
-use crate::error::{Result, RotorError};
+use crate::error::{Result, RotorError, check_memory};
 use crate::rotor::{Rotor, RotorMatrices, SparseMatrices};
 
 /// How the eigenproblem is solved.
@@ -58,17 +58,36 @@ impl Default for DampedModeOptions {
 }
 
 /// Whirl direction of a mode, from the orbits of its nodes.
+///
+/// A node's rotation sense is the sign of its orbit's signed area `2 Im(X conj Y)`
+/// (`X`, `Y` its complex translations), counted only where that area exceeds
+/// [`WHIRL_TOLERANCE`] times the largest node's `|X|^2 + |Y|^2`: nodes that barely
+/// move (near a nodal point, or on a constrained end, whose shape entries are
+/// rounding noise) and straight-line orbits carry no sense. For an isotropic rotor
+/// every orbit is a circle, so every mode is purely forward or backward; a
+/// degenerate pair (equal eigenvalues, e.g. at rest) is turned into its most
+/// forward and most backward combinations first (see [`damped_modes`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Whirl {
     /// Every node whirls with the spin.
     Forward,
     /// Every node whirls against the spin.
     Backward,
-    /// Some nodes forward, some backward.
+    /// Some nodes forward, some backward (beyond the tolerance).
     Mixed,
-    /// No node has an elliptic orbit (straight-line orbits only, or a real eigenvalue).
+    /// No node has an elliptic orbit beyond the tolerance (straight-line orbits only,
+    /// or a real eigenvalue).
     Planar,
 }
+
+/// A node's orbit counts as forward or backward when its signed area
+/// `2 Im(X conj Y)` exceeds this fraction of the largest node's `|X|^2 + |Y|^2`
+/// ([`Whirl`]); rounding noise in the shape is some 1e-13 of it.
+pub const WHIRL_TOLERANCE: f64 = 1e-6;
+
+/// Two modes whose eigenvalues agree to this (relative) are one degenerate pair,
+/// whose shapes are any basis of a two-dimensional eigenspace ([`damped_modes`]).
+pub const DEGENERATE_TOLERANCE: f64 = 1e-8;
 
 /// One damped mode.
 #[derive(Debug, Clone)]
@@ -86,7 +105,8 @@ pub struct DampedMode {
     /// Whirl direction.
     pub whirl: Whirl,
     /// Per node, the signed orbit ellipticity `2 Im(X conj Y) / (|X|^2 + |Y|^2)`:
-    /// +1 circular forward, -1 circular backward, 0 a line (or no motion).
+    /// +1 circular forward, -1 circular backward, 0 a line (or no motion). The
+    /// [`Whirl`] label ignores nodes whose orbit is below [`WHIRL_TOLERANCE`].
     pub node_whirl: Vec<f64>,
     /// Complex displacement shape over all global DOFs (constrained ones 0), scaled so
     /// the largest translation is 1 + 0i.
@@ -142,11 +162,26 @@ pub fn state_matrix(matrices: &RotorMatrices) -> Result<Mat<f64>> {
 /// Uses `M`, `K(speed)`, `C(speed)` and `G` on the free DOFs, as ROSS's `run_modal`.
 /// Returns at most `options.count` modes (fewer if the model has fewer).
 ///
+/// A degenerate pair (eigenvalues equal to [`DEGENERATE_TOLERANCE`], e.g. the x and
+/// y planes of an isotropic rotor at rest) has no preferred shapes: any two
+/// independent combinations are eigenvectors. Its two shapes are replaced by the
+/// combinations of extreme whirl (the eigenvectors of the 2 x 2 generalized problem
+/// `P c = mu Q c` of the signed orbit area `P` against the translation norm `Q`), so
+/// an isotropic rotor at rest shows one circular backward and one circular forward
+/// mode, backward first, which continue the two branches of the Campbell diagram.
+///
 /// Errors: `count` 0; a mass matrix that is not positive definite; the shift is an
 /// eigenvalue; the eigensolver does not converge.
 pub fn damped_modes(rotor: &Rotor, speed: f64, options: &DampedModeOptions) -> Result<DampedModes> {
     let n = rotor.free_dofs().len();
-    match resolve(options, n)? {
+    let method = resolve(options, n)?;
+    check_memory(
+        "the damped modes",
+        n,
+        rotor.shaft().len(),
+        solver_bytes(method, n, want(options, n), rotor_band()),
+    )?;
+    match method {
         EigenMethod::ShiftInvert { shift } => {
             let sp = rotor.sparse_matrices(speed);
             let pairs = shift_invert(
@@ -159,7 +194,7 @@ pub fn damped_modes(rotor: &Rotor, speed: f64, options: &DampedModeOptions) -> R
             Ok(finish(pairs, speed, &sp.free, sp.ndof, options))
         }
         _ => {
-            let mat = rotor.matrices(speed);
+            let mat = rotor.matrices(speed)?;
             let pairs = dense(&mat)?;
             Ok(finish(pairs, speed, &mat.free, mat.ndof, options))
         }
@@ -174,7 +209,22 @@ pub fn damped_modes_of(
     options: &DampedModeOptions,
 ) -> Result<DampedModes> {
     let n = matrices.m.nrows();
-    let pairs = match resolve(options, n)? {
+    let method = resolve(options, n)?;
+    let band = match method {
+        EigenMethod::ShiftInvert { .. } => [&matrices.m, &matrices.k, &matrices.c, &matrices.g]
+            .into_iter()
+            .map(bandwidth_of)
+            .max()
+            .unwrap_or(0),
+        _ => 0,
+    };
+    check_memory(
+        "the damped modes",
+        n,
+        0,
+        solver_bytes(method, n, want(options, n), band),
+    )?;
+    let pairs = match method {
         EigenMethod::ShiftInvert { shift } => shift_invert(
             &matrices.to_sparse(),
             shift,
@@ -244,6 +294,51 @@ pub(crate) fn continue_modes(
     Some(out)
 }
 
+/// The half-bandwidth of the assembled rotor matrices: 7 for beam, disk and
+/// support elements (two nodes of four DOFs).
+fn rotor_band() -> usize {
+    7
+}
+
+/// The largest `|i - j|` of a nonzero entry of `a`. Cost O(n^2).
+fn bandwidth_of(a: &Mat<f64>) -> usize {
+    let mut b = 0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            if a[(i, j)] != 0.0 {
+                b = b.max(i.abs_diff(j));
+            }
+        }
+    }
+    b
+}
+
+/// Estimated working memory (bytes) of a damped-mode solve on `n` free DOFs:
+/// dense: the `2n x 2n` state matrix, `M^-1 K`, `M^-1 D`, the eigensolver's
+/// balanced copy and Schur vectors and the complex eigenvectors (about
+/// `176 n^2` bytes); shift-invert: the two Krylov bases of `2n x m` (m about
+/// `10 want`, at least 160), the real and complex banded LUs and the `m x m`
+/// Rayleigh-Ritz matrix.
+fn solver_bytes(method: EigenMethod, n: usize, want: usize, band: usize) -> u64 {
+    use ambkit_lti::memory::{band_bytes, dense_bytes};
+    match method {
+        EigenMethod::ShiftInvert { .. } => {
+            let ns = n.saturating_mul(2);
+            let m = ns.min(want.saturating_mul(10).max(160));
+            dense_bytes(ns, m)
+                .saturating_mul(2)
+                .saturating_add(band_bytes(n, band, band).saturating_mul(3))
+                .saturating_add(dense_bytes(m, m).saturating_mul(4))
+        }
+        _ => {
+            let ns = n.saturating_mul(2);
+            dense_bytes(ns, ns)
+                .saturating_mul(5)
+                .saturating_add(dense_bytes(n, n).saturating_mul(2))
+        }
+    }
+}
+
 /// Eigenvalues to compute: room for the conjugates and a margin of two pairs (dropped
 /// rigid modes, pairs split at the boundary).
 fn want(options: &DampedModeOptions, n: usize) -> usize {
@@ -301,8 +396,92 @@ fn finish(
         let kb = (b.wd <= 0.0, if b.wd > 0.0 { b.wd } else { b.wn }, b.wn);
         ka.partial_cmp(&kb).unwrap_or(std::cmp::Ordering::Equal)
     });
+    split_degenerate(&mut modes, free, ndof);
     modes.truncate(options.count);
     DampedModes { speed, modes }
+}
+
+/// Replaces the shapes of every degenerate pair of neighbouring `modes` by its
+/// combinations of extreme whirl, backward first (see [`damped_modes`]).
+fn split_degenerate(modes: &mut [DampedMode], free: &[usize], ndof: usize) {
+    let mut k = 0;
+    while k + 1 < modes.len() {
+        let (a, b) = (modes[k].eigenvalue, modes[k + 1].eigenvalue);
+        let degenerate = a.im > 0.0 && (a - b).norm() <= DEGENERATE_TOLERANCE * a.norm();
+        if degenerate && let Some([back, forward]) = whirl_basis(&modes[k], &modes[k + 1]) {
+            let q = |shape: &[Complex64]| -> Vec<Complex64> {
+                free.iter().map(|&g| shape[g]).collect()
+            };
+            let (lb, lf) = (modes[k].eigenvalue, modes[k + 1].eigenvalue);
+            modes[k] = make_mode(lb, &q(&back), free, ndof);
+            modes[k + 1] = make_mode(lf, &q(&forward), free, ndof);
+            k += 2;
+        } else {
+            k += 1;
+        }
+    }
+}
+
+/// The combinations `c1 u + c2 v` of two shapes (over all global DOFs) of least and
+/// largest signed orbit area per translation norm: the eigenvectors of the 2 x 2
+/// Hermitian pencil `(P, Q)`, `P_ij = sum i (conj(u_i,x) u_j,y - conj(u_i,y) u_j,x)`,
+/// `Q_ij = sum conj(u_i,x) u_j,x + conj(u_i,y) u_j,y` over the nodes. `None` when
+/// the shapes are (nearly) parallel. Cost O(nodes).
+fn whirl_basis(u: &DampedMode, v: &DampedMode) -> Option<[Vec<Complex64>; 2]> {
+    let i = Complex64::new(0.0, 1.0);
+    let zero = Complex64::new(0.0, 0.0);
+    let e = [&u.shape, &v.shape];
+    let nodes = u.shape.len() / 4;
+    let (mut p, mut q) = ([[zero; 2]; 2], [[zero; 2]; 2]);
+    for node in 0..nodes {
+        let (ix, iy) = (4 * node + X, 4 * node + Y);
+        for a in 0..2 {
+            for b in 0..2 {
+                let (xa, ya) = (e[a][ix].conj(), e[a][iy].conj());
+                let (xb, yb) = (e[b][ix], e[b][iy]);
+                p[a][b] += i * (xa * yb - ya * xb);
+                q[a][b] += xa * xb + ya * yb;
+            }
+        }
+    }
+    // det(P - mu Q) = 0: (Q00 Q11 - |Q01|^2) mu^2 - (P00 Q11 + P11 Q00 - 2 Re(P01 conj Q01)) mu
+    //                  + (P00 P11 - |P01|^2) = 0, with real coefficients.
+    let (q00, q11, p00, p11) = (q[0][0].re, q[1][1].re, p[0][0].re, p[1][1].re);
+    let a2 = q00 * q11 - q[0][1].norm_sqr();
+    if !(a2 > 1e-6 * q00 * q11) {
+        return None;
+    }
+    let a1 = -(p00 * q11 + p11 * q00 - 2.0 * (p[0][1] * q[0][1].conj()).re);
+    let a0 = p00 * p11 - p[0][1].norm_sqr();
+    let disc = (a1 * a1 - 4.0 * a2 * a0).max(0.0).sqrt();
+    let mus = [(-a1 - disc) / (2.0 * a2), (-a1 + disc) / (2.0 * a2)];
+    let combine = |mu: f64| -> Option<Vec<Complex64>> {
+        // a row of (P - mu Q) c = 0, the better conditioned one
+        let r0 = [p[0][0] - q[0][0] * mu, p[0][1] - q[0][1] * mu];
+        let r1 = [p[1][0] - q[1][0] * mu, p[1][1] - q[1][1] * mu];
+        let (r, n0, n1) = (
+            if r0[0].norm() + r0[1].norm() >= r1[0].norm() + r1[1].norm() {
+                r0
+            } else {
+                r1
+            },
+            r0[0].norm() + r0[1].norm(),
+            r1[0].norm() + r1[1].norm(),
+        );
+        let c = if n0.max(n1) == 0.0 {
+            [Complex64::new(1.0, 0.0), zero]
+        } else {
+            [-r[1], r[0]]
+        };
+        let w: Vec<Complex64> = u
+            .shape
+            .iter()
+            .zip(&v.shape)
+            .map(|(&a, &b)| c[0] * a + c[1] * b)
+            .collect();
+        w.iter().any(|z| z.norm() > 0.0).then_some(w)
+    };
+    Some([combine(mus[0])?, combine(mus[1])?])
 }
 
 type Pairs = Vec<(Complex64, Vec<Complex64>)>;
@@ -708,17 +887,18 @@ fn make_mode(lambda: Complex64, q: &[Complex64], free: &[usize], ndof: usize) ->
     }
     let mut node_whirl = Vec::with_capacity(nodes);
     let (mut fwd, mut bwd) = (false, false);
+    let largest = (0..nodes)
+        .map(|node| shape[4 * node + X].norm_sqr() + shape[4 * node + Y].norm_sqr())
+        .fold(0.0, f64::max);
+    let floor = WHIRL_TOLERANCE * largest;
     for node in 0..nodes {
         let (x, y) = (shape[4 * node + X], shape[4 * node + Y]);
         let amp = x.norm_sqr() + y.norm_sqr();
-        let kappa = if amp > 0.0 {
-            2.0 * (x * y.conj()).im / amp
-        } else {
-            0.0
-        };
-        if kappa > 0.0 {
+        let area = 2.0 * (x * y.conj()).im;
+        let kappa = if amp > 0.0 { area / amp } else { 0.0 };
+        if area > floor {
             fwd = true;
-        } else if kappa < 0.0 {
+        } else if area < -floor {
             bwd = true;
         }
         node_whirl.push(kappa);

@@ -104,6 +104,25 @@ pub enum RotorError {
         /// What is wrong and what would be valid.
         problem: String,
     },
+    /// An analysis whose dense matrices would exceed the memory limit; refused
+    /// before anything is allocated.
+    #[error(
+        "{what} of a rotor with {dofs} DOFs ({elements} shaft elements) would need about {} of memory (estimate), more than the {} ambkit allows one dense computation; use fewer shaft elements",
+        ambkit_lti::memory::format_bytes(*bytes),
+        ambkit_lti::memory::format_bytes(*limit)
+    )]
+    TooLarge {
+        /// What would be allocated ("the planar eigenproblem").
+        what: String,
+        /// The size that decides (DOFs of the matrices).
+        dofs: usize,
+        /// Shaft elements of the rotor.
+        elements: usize,
+        /// Estimated bytes.
+        bytes: u64,
+        /// The limit ([`ambkit_lti::memory::MEMORY_LIMIT`]), bytes.
+        limit: u64,
+    },
     /// An error from the linear-systems crate.
     #[error(transparent)]
     Lti(#[from] ambkit_lti::LtiError),
@@ -111,6 +130,22 @@ pub enum RotorError {
 
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, RotorError>;
+
+/// Ok when `bytes` is within [`ambkit_lti::memory::MEMORY_LIMIT`], otherwise
+/// [`RotorError::TooLarge`] for `what` on `dofs` DOFs of a rotor with `elements`
+/// shaft elements.
+pub(crate) fn check_memory(what: &str, dofs: usize, elements: usize, bytes: u64) -> Result<()> {
+    if bytes <= ambkit_lti::memory::MEMORY_LIMIT {
+        return Ok(());
+    }
+    Err(RotorError::TooLarge {
+        what: what.to_string(),
+        dofs,
+        elements,
+        bytes,
+        limit: ambkit_lti::memory::MEMORY_LIMIT,
+    })
+}
 
 /// Checks `value` is finite and > 0.
 pub(crate) fn positive(

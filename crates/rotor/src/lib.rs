@@ -82,7 +82,10 @@ pub use equivalent::{
 pub use error::{Result, RotorError};
 pub use lumped::{Constraint, DiskElement, PointMass, Support};
 pub use material::Material;
-pub use modal::{PlanarModeOptions, PlanarModes, Plane, planar_modes};
+pub use modal::{
+    PlanarModeOptions, PlanarModes, Plane, RIGID_TOLERANCE, planar_dofs, planar_modes,
+    retained_modes,
+};
 pub use num_complex::Complex64;
 pub use reduction::{ModalReductionOptions, ReducedRotor, modal_reduction, receptance};
 pub use rotor::{Rotor, RotorBuilder, RotorMatrices};

@@ -17,7 +17,7 @@ use num_complex::Complex64;
 use crate::banded::BandLu;
 use crate::damped::state_matrix;
 use crate::error::{Result, RotorError};
-use crate::modal::{PlanarModeOptions, Plane, planar_modes};
+use crate::modal::{PlanarModeOptions, Plane, RIGID_TOLERANCE, planar_modes};
 use crate::rotor::{Rotor, RotorMatrices};
 
 /// Options of [`modal_reduction`].
@@ -80,7 +80,7 @@ pub fn modal_reduction(
             valid: ">= 1".into(),
         });
     }
-    let mat = rotor.matrices(speed);
+    let mat = rotor.matrices(speed)?;
     let nf = mat.free.len();
     let mut index = vec![usize::MAX; mat.ndof];
     for (i, &g) in mat.free.iter().enumerate() {
@@ -88,6 +88,7 @@ pub fn modal_reduction(
     }
     let mut columns: Vec<Vec<f64>> = Vec::new();
     let mut frequencies = Vec::new();
+    let mut scales = Vec::new();
     for plane in [Plane::Xz, Plane::Yz] {
         let pm = planar_modes(
             rotor,
@@ -105,15 +106,29 @@ pub fn modal_reduction(
             }
             columns.push(col);
             frequencies.push(pm.frequencies[c]);
+            scales.push(pm.largest_eigenvalue);
         }
     }
     let phi = Mat::from_fn(nf, columns.len(), |i, j| columns[j][i]);
     let project = |a: &Mat<f64>| phi.transpose() * (a * &phi);
+    // A rigid-body mode of the full K (its projected stiffness is rounding noise,
+    // within RIGID_TOLERANCE of the plane's largest eigenvalue) has K phi = 0: its
+    // row and column of the reduced K are exactly 0, so the plant has exact poles at
+    // the origin instead of noise (0.00017 Hz with 4 % "damping").
+    let mut k = project(&mat.k);
+    for i in 0..k.nrows() {
+        if k[(i, i)].abs() <= RIGID_TOLERANCE * scales[i] {
+            for j in 0..k.ncols() {
+                k[(i, j)] = 0.0;
+                k[(j, i)] = 0.0;
+            }
+        }
+    }
     Ok(ReducedRotor {
         speed,
         frequencies,
         m: project(&mat.m),
-        k: project(&mat.k),
+        k,
         c: project(&mat.c),
         g: project(&mat.g),
         interpolation: phi,

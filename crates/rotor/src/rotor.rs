@@ -303,8 +303,36 @@ impl Rotor {
         (0..self.ndof()).filter(|&i| !fixed[i]).collect()
     }
 
-    fn assemble(&self, which: Which, supports: bool) -> Mat<f64> {
+    /// Errors with [`RotorError::TooLarge`] when `matrices` dense `n x n`
+    /// matrices plus `extra` bytes exceed [`ambkit_lti::memory::MEMORY_LIMIT`],
+    /// naming `what` and the estimate: the check every dense analysis makes
+    /// before it allocates.
+    pub(crate) fn check_dense(
+        &self,
+        what: &str,
+        n: usize,
+        matrices: u64,
+        extra: u64,
+    ) -> Result<()> {
+        let bytes = ambkit_lti::memory::dense_bytes(n, n)
+            .saturating_mul(matrices)
+            .saturating_add(extra);
+        crate::error::check_memory(what, n, self.shaft.len(), bytes)
+    }
+
+    /// The estimated memory (bytes) of the dense matrices [`Self::matrices`]
+    /// allocates: four `ndof x ndof` global matrices and their four copies
+    /// on the free DOFs.
+    pub fn dense_memory(&self) -> u64 {
+        let (n, f) = (self.ndof(), self.free_dofs().len());
+        ambkit_lti::memory::dense_bytes(n, n)
+            .saturating_add(ambkit_lti::memory::dense_bytes(f, f))
+            .saturating_mul(4)
+    }
+
+    fn assemble(&self, which: Which, supports: bool) -> Result<Mat<f64>> {
         let n = self.ndof();
+        self.check_dense("a global rotor matrix", n, 1, 0)?;
         let mut out = Mat::zeros(n, n);
         let elements: Box<dyn Iterator<Item = &dyn RotorElement>> = if supports {
             Box::new(self.elements())
@@ -331,32 +359,35 @@ impl Rotor {
                 }
             }
         }
-        out
+        Ok(out)
     }
 
     /// Global mass matrix over all DOFs (constraints ignored), `4n x 4n`.
     ///
-    /// Banded: half-bandwidth 7 for shaft, disk, mass and support elements. Stored dense;
-    /// cost O(ndof^2) to zero plus O(elements) to add.
-    pub fn mass(&self) -> Mat<f64> {
+    /// Banded: half-bandwidth 7 for shaft, disk, mass and support elements. Stored dense
+    /// (`8 ndof^2` bytes); cost O(ndof^2) to zero plus O(elements) to add. Errors with
+    /// [`RotorError::TooLarge`] (before allocating) when that exceeds
+    /// [`ambkit_lti::memory::MEMORY_LIMIT`], about 32 700 DOFs (8 000 elements).
+    pub fn mass(&self) -> Result<Mat<f64>> {
         self.assemble(Which::M, true)
     }
-    /// Global stiffness matrix at the spin speed `speed`, rad/s.
-    pub fn stiffness(&self, speed: f64) -> Mat<f64> {
+    /// Global stiffness matrix at the spin speed `speed`, rad/s (errors as [`Self::mass`]).
+    pub fn stiffness(&self, speed: f64) -> Result<Mat<f64>> {
         self.assemble(Which::K(speed), true)
     }
-    /// Global damping matrix at `speed` (without the gyroscopic part).
-    pub fn damping(&self, speed: f64) -> Mat<f64> {
+    /// Global damping matrix at `speed` (without the gyroscopic part; errors as
+    /// [`Self::mass`]).
+    pub fn damping(&self, speed: f64) -> Result<Mat<f64>> {
         self.assemble(Which::C(speed), true)
     }
-    /// Global gyroscopic matrix per unit spin speed.
-    pub fn gyroscopic(&self) -> Mat<f64> {
+    /// Global gyroscopic matrix per unit spin speed (errors as [`Self::mass`]).
+    pub fn gyroscopic(&self) -> Result<Mat<f64>> {
         self.assemble(Which::G, true)
     }
 
     /// Stiffness of the shaft alone (no supports and no user elements), all DOFs: the
-    /// free-free stiffness of spec 8.12.
-    pub fn shaft_stiffness(&self) -> Mat<f64> {
+    /// free-free stiffness of spec 8.12 (errors as [`Self::mass`]).
+    pub fn shaft_stiffness(&self) -> Result<Mat<f64>> {
         self.assemble(Which::K(0.0), false)
     }
 
@@ -404,7 +435,16 @@ impl Rotor {
     }
 
     /// M, K, C, G at `speed`, restricted to the free DOFs.
-    pub fn matrices(&self, speed: f64) -> RotorMatrices {
+    ///
+    /// Errors with [`RotorError::TooLarge`] (before allocating) when the dense
+    /// matrices ([`Self::dense_memory`]) exceed [`ambkit_lti::memory::MEMORY_LIMIT`].
+    pub fn matrices(&self, speed: f64) -> Result<RotorMatrices> {
+        crate::error::check_memory(
+            "the dense mass, stiffness, damping and gyroscopic matrices",
+            self.ndof(),
+            self.shaft.len(),
+            self.dense_memory(),
+        )?;
         let free = self.free_dofs();
         let pick = |a: Mat<f64>| {
             if free.len() == a.nrows() {
@@ -413,14 +453,14 @@ impl Rotor {
                 Mat::from_fn(free.len(), free.len(), |i, j| a[(free[i], free[j])])
             }
         };
-        RotorMatrices {
+        Ok(RotorMatrices {
             speed,
-            m: pick(self.mass()),
-            k: pick(self.stiffness(speed)),
-            c: pick(self.damping(speed)),
-            g: pick(self.gyroscopic()),
+            m: pick(self.mass()?),
+            k: pick(self.stiffness(speed)?),
+            c: pick(self.damping(speed)?),
+            g: pick(self.gyroscopic()?),
             ndof: self.ndof(),
             free,
-        }
+        })
     }
 }

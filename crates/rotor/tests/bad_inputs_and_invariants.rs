@@ -101,7 +101,7 @@ fn speed_table_interpolates_linearly_and_holds_ends() {
     sup.kyy = t;
     let rotor = Rotor::new(shaft(2), vec![], vec![sup]).unwrap();
     assert_eq!(
-        rotor.stiffness(200.0)[(1, 1)] - rotor.shaft_stiffness()[(1, 1)],
+        rotor.stiffness(200.0).unwrap()[(1, 1)] - rotor.shaft_stiffness().unwrap()[(1, 1)],
         5.0
     );
 }
@@ -130,7 +130,11 @@ fn test_rotor() -> Rotor {
 #[test]
 fn mass_and_stiffness_symmetric_gyroscopic_skew() {
     let rotor = test_rotor();
-    let (m, k, g) = (rotor.mass(), rotor.shaft_stiffness(), rotor.gyroscopic());
+    let (m, k, g) = (
+        rotor.mass().unwrap(),
+        rotor.shaft_stiffness().unwrap(),
+        rotor.gyroscopic().unwrap(),
+    );
     for i in 0..m.nrows() {
         for j in 0..m.ncols() {
             assert!((m[(i, j)] - m[(j, i)]).abs() <= 1e-15 * m[(i, i)].abs().max(1.0));
@@ -202,4 +206,102 @@ fn zero_modes_requested_is_an_error() {
             ..
         })
     ));
+}
+
+/// Issue 11, item 1: a rotor whose dense matrices cannot be allocated (a million
+/// shaft elements: 4 000 004 DOFs, some 450 TB for the planar eigenproblem) is
+/// refused by every dense analysis with the estimate and the limit, before
+/// anything is allocated; a small rotor is not affected.
+#[test]
+fn issue_11_dense_analyses_refuse_sizes_beyond_the_memory_limit() {
+    use ambkit_rotor::{CampbellOptions, PlanarModeOptions, campbell, planar_modes};
+    let n = 1_000_000;
+    let big: Vec<ShaftElement> = (0..n)
+        .map(|_| ShaftElement::new(1e-6, 0.0, 0.05, Material::steel()))
+        .collect();
+    let rotor = Rotor::new(big, vec![], vec![]).unwrap();
+    let limit = ambkit_lti::memory::MEMORY_LIMIT;
+    let check = |e: RotorError| match e {
+        RotorError::TooLarge {
+            dofs,
+            elements,
+            bytes,
+            limit: l,
+            ..
+        } => {
+            assert_eq!((dofs, elements, l), (4 * (n + 1), n, limit));
+            assert!(bytes > limit);
+        }
+        other => panic!("expected TooLarge, got {other}"),
+    };
+    check(planar_modes(&rotor, &PlanarModeOptions::default()).unwrap_err());
+    check(rotor.mass().unwrap_err());
+    check(rotor.matrices(0.0).unwrap_err());
+    assert!(rotor.dense_memory() > limit);
+    let err = damped_modes(
+        &rotor,
+        0.0,
+        &DampedModeOptions {
+            method: EigenMethod::Dense,
+            ..DampedModeOptions::default()
+        },
+    )
+    .unwrap_err();
+    check(err);
+    // Shift-invert is banded, but its Krylov basis of 8e6 x 160 still exceeds the limit.
+    check(damped_modes(&rotor, 0.0, &DampedModeOptions::default()).unwrap_err());
+    let text = planar_modes(&rotor, &PlanarModeOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        text.contains("8.59 GB") && text.contains("1000000 shaft elements"),
+        "{text}"
+    );
+    // Campbell: the count beyond the modes is named before any solve.
+    let small = Rotor::new(shaft(5), vec![], vec![]).unwrap();
+    let e = campbell(
+        &small,
+        &[0.0, 100.0],
+        &CampbellOptions {
+            count: 1000,
+            ..CampbellOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            RotorError::InvalidOption {
+                option: "count",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(small.mass().is_ok() && small.matrices(0.0).is_ok());
+}
+
+/// Issue 11, item 3: rigid-body modes are exactly 0 within `RIGID_TOLERANCE` of
+/// the largest eigenvalue (a free-free shaft has two per plane), and the first
+/// flexible mode is untouched.
+#[test]
+fn issue_11_rigid_body_modes_are_exactly_zero() {
+    use ambkit_rotor::{PlanarModeOptions, planar_modes};
+    let rotor = Rotor::new(shaft(12), vec![], vec![]).unwrap();
+    let pm = planar_modes(&rotor, &PlanarModeOptions::default()).unwrap();
+    assert_eq!(&pm.eigenvalues[..2], &[0.0, 0.0], "{:?}", pm.eigenvalues);
+    assert_eq!(&pm.frequencies[..2], &[0.0, 0.0]);
+    assert!(pm.frequencies[2] > 100.0, "{:?}", pm.frequencies);
+    assert!(pm.largest_eigenvalue >= pm.eigenvalues[pm.eigenvalues.len() - 1]);
+}
+
+/// Issue 11, item 4: the modes a truncation keeps are the plane's DOFs when fewer
+/// are asked for.
+#[test]
+fn issue_11_retained_modes_are_capped_at_the_planar_dofs() {
+    use ambkit_rotor::{Plane, planar_dofs, retained_modes};
+    let rotor = Rotor::new(shaft(5), vec![], vec![]).unwrap();
+    assert_eq!(planar_dofs(&rotor, Plane::Xz), 12);
+    assert_eq!(retained_modes(&rotor, Plane::Xz, 1000), 12);
+    assert_eq!(retained_modes(&rotor, Plane::Yz, 4), 4);
 }

@@ -227,8 +227,8 @@ fn planar_modes_are_mass_normalized_and_k_orthogonal() {
         },
     )
     .unwrap();
-    let m = rotor.mass();
-    let k = rotor.stiffness(0.0);
+    let m = rotor.mass().unwrap();
+    let k = rotor.stiffness(0.0).unwrap();
     let idx = &modes.dofs;
     for a in 0..6 {
         for b in 0..6 {

@@ -203,7 +203,7 @@ fn relative_errors(modes: usize, supported: bool) -> (f64, f64) {
         eig_err = eig_err.max(best);
     }
     // receptance x(node 15) / f_x(node 15) over 50..1500 rad/s (first four modes)
-    let mat = rotor.matrices(speed);
+    let mat = rotor.matrices(speed).unwrap();
     let dof = 4 * 15;
     let mut fr_err: f64 = 0.0;
     for i in 0..30 {
@@ -295,4 +295,47 @@ fn campbell_in_parallel_equals_one_thread_exactly() {
     assert_eq!(one.eigenvalues, many.eigenvalues);
     assert_eq!(one.mac, many.mac);
     assert_eq!(one.whirl, many.whirl);
+}
+
+/// Issue 11, item 3: an isotropic rotor (no supports, so the x and y planes are
+/// identical) whirls purely forward or backward in every mode: at rest each
+/// double mode is split into its backward and forward circular combinations
+/// (backward first), and along the speeds every track keeps its label.
+#[test]
+fn issue_11_isotropic_rotor_modes_are_forward_or_backward_on_every_branch() {
+    let shaft: Vec<ShaftElement> = (0..24)
+        .map(|_| ShaftElement::new(0.05, 0.0, 0.1, Material::steel()))
+        .collect();
+    let rotor = Rotor::new(
+        shaft,
+        vec![
+            DiskElement::new(NodeId(8), 25.0, 0.6, 0.32),
+            DiskElement::new(NodeId(16), 25.0, 0.6, 0.32),
+        ],
+        vec![],
+    )
+    .unwrap();
+    let at_rest = damped_modes(&rotor, 0.0, &DampedModeOptions::default()).unwrap();
+    for pair in at_rest.modes.chunks(2) {
+        assert_eq!(
+            [pair[0].whirl, pair[1].whirl],
+            [Whirl::Backward, Whirl::Forward],
+            "{} Hz",
+            pair[0].wd / (2.0 * std::f64::consts::PI)
+        );
+        // the moving nodes orbit in circles
+        for m in pair {
+            let big = m.node_whirl.iter().map(|k| k.abs()).fold(0.0, f64::max);
+            assert!((big - 1.0).abs() < 1e-6, "{:?}", m.node_whirl);
+        }
+    }
+    let speeds: Vec<f64> = (0..=10).map(|i| 100.0 * i as f64).collect();
+    let c = campbell(&rotor, &speeds, &CampbellOptions::default()).unwrap();
+    for (t, labels) in c.whirl.iter().enumerate() {
+        assert!(
+            labels.iter().all(|w| *w == labels[0]) && labels[0] != Whirl::Mixed,
+            "track {t}: {labels:?}"
+        );
+        assert!(matches!(labels[0], Whirl::Forward | Whirl::Backward));
+    }
 }

@@ -30,7 +30,7 @@ fn violations(sensor: f64, damping: f64) -> Vec<usize> {
     )
     .unwrap();
     for r in &t.rows {
-        println!("{:?} {:10.2} Hz {:8.3} %", r.kind, r.hz, r.damping_percent);
+        println!("{:?} {:10.2} Hz {:?} %", r.kind, r.hz, r.damping_percent);
     }
     t.violations.iter().map(|v| v.mode).collect()
 }
@@ -648,7 +648,7 @@ fn equivalent_bearing_reproduces_closed_loop_eigenvalue_at_whirl_equal_spin() {
     };
     let nearest_closed_loop = |speed: f64, target: ambkit_rotor::Complex64| {
         let cl = assemble(
-            &StructuralModel::full(&bare, speed),
+            &StructuralModel::full(&bare, speed).unwrap(),
             &sensors,
             &actuators,
             &controllers,

@@ -378,10 +378,10 @@ fn global_m_k_c_g_match_ross_fingerprints_1e_9() {
     // misplaced entry) of the 204x204 lateral restriction of ROSS's 306x306 matrices.
     let rotor = benchmark_rotor(50);
     for (name, ours, ross) in [
-        ("M", rotor.mass(), ROSS_M_FINGERPRINT),
-        ("K", rotor.stiffness(0.0), ROSS_K_FINGERPRINT),
-        ("C", rotor.damping(0.0), ROSS_C_FINGERPRINT),
-        ("G", rotor.gyroscopic(), ROSS_G_FINGERPRINT),
+        ("M", rotor.mass().unwrap(), ROSS_M_FINGERPRINT),
+        ("K", rotor.stiffness(0.0).unwrap(), ROSS_K_FINGERPRINT),
+        ("C", rotor.damping(0.0).unwrap(), ROSS_C_FINGERPRINT),
+        ("G", rotor.gyroscopic().unwrap(), ROSS_G_FINGERPRINT),
     ] {
         assert_eq!(ours.nrows(), 204);
         let f = fingerprint(&ours);

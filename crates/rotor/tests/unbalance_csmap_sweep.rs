@@ -75,7 +75,7 @@ fn all_probes(rotor: &Rotor) -> Vec<Probe> {
 /// Dense reference: `(K - w^2 M + j w (C + w G)) q = w^2 f0` with faer's complex LU,
 /// returned over all global DOFs (the rotor has no constraints here).
 fn dense_unbalance(rotor: &Rotor, unb: &[Unbalance], w: f64) -> Vec<Complex64> {
-    let mat = rotor.matrices(w);
+    let mat = rotor.matrices(w).unwrap();
     let n = mat.free.len();
     let z = Mat::from_fn(n, n, |i, j| {
         Complex64::new(
@@ -158,7 +158,7 @@ fn spec_8_unbalance_speed_dependent_supports_and_constraints() {
     let probes = all_probes(&rotor);
     let r = unbalance_response(&rotor, &unb, &speeds, &probes).unwrap();
     for (k, &w) in speeds.iter().enumerate() {
-        let mat = rotor.matrices(w);
+        let mat = rotor.matrices(w).unwrap();
         let n = mat.free.len();
         let z = Mat::from_fn(n, n, |i, j| {
             Complex64::new(
@@ -377,7 +377,7 @@ fn amb_benchmark(
     speed: f64,
 ) -> (Rotor, StructuralModel, ambkit_rotor::ClosedLoop) {
     let rotor = benchmark_rotor(n, 0.0, 1e3);
-    let model = StructuralModel::full(&rotor, speed);
+    let model = StructuralModel::full(&rotor, speed).unwrap();
     let z1 = rotor.node_positions()[n];
     let sensors = [Sensor::ideal("S1", 0.0), Sensor::ideal("S2", z1)];
     let actuators = [
@@ -746,7 +746,7 @@ fn api_617_plant_and_closed_loop_compliance() {
         ["A1.x", "A1.y", "A2.x", "A2.y"]
     );
     let receptance = |r: &Rotor, node: usize, local: usize, w: f64| {
-        let mat = r.matrices(0.0);
+        let mat = r.matrices(0.0).unwrap();
         let nn = mat.free.len();
         let z = Mat::from_fn(nn, nn, |i, j| {
             Complex64::new(mat.k[(i, j)] - w * w * mat.m[(i, j)], w * mat.c[(i, j)])
@@ -795,7 +795,7 @@ fn api_617_plant_and_closed_loop_compliance() {
 fn iso_14839_3_mimo_sensitivity() {
     let n = 20;
     let rotor = benchmark_rotor(n, 0.0, 0.0);
-    let model = StructuralModel::full(&rotor, 1000.0);
+    let model = StructuralModel::full(&rotor, 1000.0).unwrap();
     let z1 = rotor.node_positions()[n];
     let sensors = [Sensor::ideal("S1", 0.0), Sensor::ideal("S2", z1)];
     let actuators = [

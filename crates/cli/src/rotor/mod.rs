@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use ambkit_model::units::{Dimension, parse_quantity};
 use ambkit_model::{RotorModel, load_rotor_model, parse_range};
+use ambkit_rotor::Plane;
 use clap::{Args, Subcommand};
 
 use crate::args::CommonArgs;
@@ -216,10 +217,30 @@ pub fn summary(model: &RotorModel) -> String {
     let r = &model.rotor;
     let length = r.node_positions().last().copied().unwrap_or(0.0);
     let plant = match model.modes {
-        Some(m) => format!(
-            "plant truncated to {m} modes per plane with {} % modal damping",
-            fmt(100.0 * model.modal_damping)
-        ),
+        Some(m) => {
+            let kept = [Plane::Xz, Plane::Yz].map(|p| ambkit_rotor::retained_modes(r, p, m));
+            let per_plane = if kept[0] == kept[1] {
+                format!("{} modes per plane", kept[0])
+            } else {
+                format!("{} (x-z) and {} (y-z) modes", kept[0], kept[1])
+            };
+            let capped = if kept.iter().any(|&k| k < m) {
+                format!(
+                    " (system.modes = {m} capped at the {} the rotor has)",
+                    if kept[0] == kept[1] {
+                        format!("{} per plane", kept[0])
+                    } else {
+                        format!("{} and {}", kept[0], kept[1])
+                    }
+                )
+            } else {
+                String::new()
+            };
+            format!(
+                "plant truncated to {per_plane}{capped} with {} % modal damping",
+                fmt(100.0 * model.modal_damping)
+            )
+        }
         None => "full finite-element plant".to_string(),
     };
     format!(

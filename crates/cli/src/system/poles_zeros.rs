@@ -26,8 +26,10 @@ struct PoleZeroOutput {
 #[derive(Serialize)]
 struct RootJson {
     hz: f64,
-    /// Damping ratio (not percent).
-    damping: f64,
+    /// Damping ratio (not percent); `null` for a root at the origin (rigid-body
+    /// modes, within the tolerance of `ambkit_lti::stability`), whose damping is
+    /// undefined.
+    damping: Option<f64>,
     re: f64,
     im: f64,
 }
@@ -107,7 +109,7 @@ pub fn run(args: &PolesZerosArgs) -> Result<(), CliError> {
                 .filter(|r| r.kind == kind)
                 .map(|r| RootJson {
                     hz: r.hz,
-                    damping: r.damping_percent / 100.0,
+                    damping: r.damping_percent.map(|d| d / 100.0),
                     re: r.re,
                     im: r.im,
                 })

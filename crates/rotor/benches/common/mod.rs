@@ -47,7 +47,7 @@ pub fn benchmark_rotor(n: usize) -> Rotor {
 /// and the closed loop (416 states for n = 50).
 pub fn amb_closed_loop(n: usize) -> (StructuralModel, ClosedLoop) {
     let rotor = shaft_with_disks(n, 1e-7).build().unwrap();
-    let model = StructuralModel::full(&rotor, 1000.0);
+    let model = StructuralModel::full(&rotor, 1000.0).unwrap();
     let z1 = rotor.node_positions()[n];
     let sensors = [Sensor::ideal("S1", 0.0), Sensor::ideal("S2", z1)];
     let amb =
