@@ -76,6 +76,10 @@ impl CliError {
                 _ => 2,
             },
             CliError::Levitation(e) => match e {
+                ambkit_levitation::LevitationError::Linear {
+                    source: ambkit_lti::LtiError::TooLarge { .. },
+                    ..
+                } => 2,
                 ambkit_levitation::LevitationError::Linear { .. }
                 | ambkit_levitation::LevitationError::Numerical { .. } => 1,
                 _ => 2,

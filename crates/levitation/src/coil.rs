@@ -10,7 +10,7 @@ use crate::filament::{
     loop_lanes,
 };
 use crate::jet::{Jet2, Real};
-use crate::quadrature::{bernstein, gauss_legendre, nodes_for};
+use crate::quadrature::{bernstein, cached_gauss_legendre, gauss_legendre, nodes_for};
 
 /// Default relative accuracy of the winding-section quadrature.
 pub const DEFAULT_QUADRATURE_TOLERANCE: f64 = 1e-12;
@@ -416,15 +416,22 @@ impl Coil {
                 height,
             } => {
                 let (nr, nz) = self.quadrature_nodes(point_re)?;
-                let (xr, wr) = gauss_legendre(nr);
-                let (xz, wz) = gauss_legendre(nz);
+                let owned;
+                let (xr, wr, xz, wz) = match (cached_gauss_legendre(nr), cached_gauss_legendre(nz))
+                {
+                    (Some(r), Some(z)) => (&r.0, &r.1, &z.0, &z.1),
+                    _ => {
+                        owned = (gauss_legendre(nr), gauss_legendre(nz));
+                        (&owned.0.0, &owned.0.1, &owned.1.0, &owned.1.1)
+                    }
+                };
                 let hr = 0.5 * (outer_radius - inner_radius);
                 let cr = 0.5 * (outer_radius + inner_radius);
                 let hz = 0.5 * height;
                 let mut acc = [T::cst(0.0); 3];
-                for (&xi, &wi) in xr.iter().zip(&wr) {
+                for (&xi, &wi) in xr.iter().zip(wr.iter()) {
                     let r = cr + hr * xi;
-                    for (&zj, &wj) in xz.iter().zip(&wz) {
+                    for (&zj, &wj) in xz.iter().zip(wz.iter()) {
                         let zz = l[2] + (-hz * zj);
                         // mean over the section: weights sum to 2 per direction
                         let k = 0.125 * MU_0 * r * turns * wi * wj;
@@ -498,6 +505,96 @@ impl Coil {
         Some(b)
     }
 
+    /// B (T) per ampere at every point of `points` (m, global) into `out`
+    /// (one entry per point), in blocks of [`LANES`] points by the vectorized
+    /// filament kernel: one call per filament, or per node of the winding
+    /// quadrature of a thick coil (the block takes the most nodes any of its
+    /// points needs, so every point keeps at least its accuracy). Errors as
+    /// [`Self::field_per_ampere`] (the first offending point), or when the
+    /// lengths differ. O(points).
+    pub fn field_per_ampere_at_points(
+        &self,
+        points: &[[f64; 3]],
+        out: &mut [[f64; 3]],
+    ) -> Result<(), LevitationError> {
+        if points.len() != out.len() {
+            return Err(LevitationError::InvalidParameter {
+                owner: self.name.clone(),
+                parameter: "output length",
+                value: out.len() as f64,
+                valid: "the output slice must have one entry per point",
+            });
+        }
+        pulp::Arch::new().dispatch(CoilPoints {
+            coil: self,
+            points,
+            out,
+        })
+    }
+
+    /// B (T) per ampere of a thick winding at [`LANES`] points at once: every
+    /// node of the section quadrature (the most nodes any point needs) by the
+    /// vectorized filament kernel. `None` when the coil is a filament, a radius
+    /// is outside the fast kernel's range, or a point is not finite, inside
+    /// the winding or on a node's wire (the single-point path then answers or
+    /// names the error).
+    #[inline(always)]
+    pub(crate) fn thick_lanes(&self, points: &[[f64; 3]; LANES]) -> Option<[[f64; 3]; LANES]> {
+        let Winding::Rectangular {
+            inner_radius,
+            outer_radius,
+            height,
+        } = self.winding
+        else {
+            return None;
+        };
+        if !(fast_radius(inner_radius) && fast_radius(outer_radius))
+            || !points.iter().flatten().all(|c| c.is_finite())
+        {
+            return None;
+        }
+        let (mut nr, mut nz) = (1, 1);
+        for p in points {
+            let (a, b) = self.quadrature_nodes(*p).ok()?;
+            nr = nr.max(a);
+            nz = nz.max(b);
+        }
+        let (rr, rz) = (cached_gauss_legendre(nr)?, cached_gauss_legendre(nz)?);
+        let mut local = [[0.0; 3]; LANES];
+        for (l, p) in local.iter_mut().zip(points) {
+            *l = self.pose.local_of(*p);
+        }
+        let hr = 0.5 * (outer_radius - inner_radius);
+        let cr = 0.5 * (outer_radius + inner_radius);
+        let hz = 0.5 * height;
+        let turns = f64::from(self.turns);
+        let mut acc = [[0.0; 3]; LANES];
+        let mut shifted = local;
+        for (&xi, &wi) in rr.0.iter().zip(rr.1.iter()) {
+            let r = cr + hr * xi;
+            for (&zj, &wj) in rz.0.iter().zip(rz.1.iter()) {
+                for (s, l) in shifted.iter_mut().zip(&local) {
+                    s[2] = l[2] + (-hz * zj);
+                }
+                let (b, ok) = loop_lanes(&shifted, r);
+                if !ok.iter().all(|&k| k) {
+                    return None;
+                }
+                // mean over the section: weights sum to 2 per direction
+                let k = 0.125 * MU_0 * r * turns * wi * wj;
+                for (a, bl) in acc.iter_mut().zip(&b) {
+                    for c in 0..3 {
+                        a[c] += bl[c] * k;
+                    }
+                }
+            }
+        }
+        for a in &mut acc {
+            *a = self.pose.global_of(*a);
+        }
+        Some(acc)
+    }
+
     /// B (T) at `point` (m) for `current` (A).
     pub fn field(&self, point: [f64; 3], current: f64) -> Result<[f64; 3], LevitationError> {
         self.check_current(current)?;
@@ -521,5 +618,41 @@ impl Coil {
     ) -> Result<FieldExpansion, LevitationError> {
         self.check_current(current)?;
         Ok(self.expansion_per_ampere(point)?.scaled(current))
+    }
+}
+
+/// [`Coil::field_per_ampere_at_points`] with the processor's vector
+/// instructions.
+struct CoilPoints<'a> {
+    coil: &'a Coil,
+    points: &'a [[f64; 3]],
+    out: &'a mut [[f64; 3]],
+}
+
+impl pulp::WithSimd for CoilPoints<'_> {
+    type Output = Result<(), LevitationError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let coil = self.coil;
+        let mut blocks = self.points.chunks_exact(LANES);
+        let mut outs = self.out.chunks_exact_mut(LANES);
+        for (pb, ob) in (&mut blocks).zip(&mut outs) {
+            let lanes = <&[[f64; 3]; LANES]>::try_from(pb)
+                .ok()
+                .and_then(|p| coil.filament_lanes(p).or_else(|| coil.thick_lanes(p)));
+            match lanes {
+                Some(b) => ob.copy_from_slice(&b),
+                None => {
+                    for (o, p) in ob.iter_mut().zip(pb) {
+                        *o = coil.field_per_ampere(*p)?;
+                    }
+                }
+            }
+        }
+        for (o, p) in outs.into_remainder().iter_mut().zip(blocks.remainder()) {
+            *o = coil.field_per_ampere(*p)?;
+        }
+        Ok(())
     }
 }

@@ -149,6 +149,48 @@ pub enum LevitationError {
         /// The underlying failure.
         source: ambkit_lti::LtiError,
     },
+    /// A duration and an interval (output sample interval, integration step,
+    /// controller sample time) that imply more samples or steps than the
+    /// simulation allows; refused before the run.
+    #[error(
+        "{owner}: {option} = {} s over the duration {} s implies {} {what}, more than the {limit} allowed; lengthen {option} or shorten the duration",
+        short(*interval),
+        short(*duration),
+        short(*count)
+    )]
+    TooManySteps {
+        /// What is run (`"scenario 'yaw360'"`).
+        owner: String,
+        /// The interval option (`"sample_interval"`, `"step"`, `"sample_time"`, `"max_step"`).
+        option: &'static str,
+        /// Its value (s).
+        interval: f64,
+        /// The duration (s).
+        duration: f64,
+        /// The implied count (may exceed any integer).
+        count: f64,
+        /// What is counted (`"output samples"`, `"integration steps"`).
+        what: &'static str,
+        /// The limit ([`crate::simulate::MAX_SAMPLES`] or [`crate::simulate::MAX_STEPS`]).
+        limit: u64,
+    },
+    /// The digital controller's sample time is too slow for the open loop's
+    /// fastest unstable pole: the discrete design failed (or cannot be made)
+    /// because the state grows by `growth` within one sample.
+    #[error(
+        "the sample time {sample_time} s is too slow for the fastest unstable open-loop pole {pole:.4} 1/s: lambda T = {:.3}, so the state grows {growth:.3e}-fold within one sample and the discrete LQR (zero-order hold and Riccati equation) has no reliable solution; use a sample time below 1/lambda = {limit:.3e} s (the default is 1 ms)",
+        pole * sample_time
+    )]
+    SampleTimeTooSlow {
+        /// The sample time (s).
+        sample_time: f64,
+        /// The fastest unstable open-loop pole (1/s).
+        pole: f64,
+        /// `e^(pole sample_time)`.
+        growth: f64,
+        /// `1 / pole` (s): sample times below it are fine for the discretization.
+        limit: f64,
+    },
     /// A numerical step produced no usable result.
     #[error("{context}: {reason}")]
     Numerical {
@@ -157,4 +199,18 @@ pub enum LevitationError {
         /// Why it failed.
         reason: String,
     },
+}
+
+/// A number for messages: 4 significant digits, exponent form outside
+/// `[1e-3, 1e6)` (`"0.001"`, `"10"`, `"1.000e308"`, `"inf"`).
+fn short(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 {
+        format!("{x}")
+    } else if (1e-3..1e6).contains(&a) {
+        let rounded: f64 = format!("{x:.3e}").parse().unwrap_or(x);
+        format!("{rounded}")
+    } else {
+        format!("{x:.3e}")
+    }
 }

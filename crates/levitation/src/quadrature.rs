@@ -35,6 +35,20 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     (x, w)
 }
 
+/// Rules kept by [`cached_gauss_legendre`]: 1 to this many points.
+const CACHED_RULES: usize = crate::coil::MAX_QUADRATURE_NODES;
+
+/// The Gauss-Legendre rule of [`gauss_legendre`] for `n` points, computed once
+/// per process and kept (`n` in `1..=64`, the thick-coil node counts); `None`
+/// for other `n`. The winding quadrature asks for a rule at every field
+/// evaluation, where recomputing it took as long as the field itself.
+pub(crate) fn cached_gauss_legendre(n: usize) -> Option<&'static (Vec<f64>, Vec<f64>)> {
+    static RULES: [std::sync::OnceLock<(Vec<f64>, Vec<f64>)>; CACHED_RULES] =
+        [const { std::sync::OnceLock::new() }; CACHED_RULES];
+    let slot = RULES.get(n.checked_sub(1)?)?;
+    Some(slot.get_or_init(|| gauss_legendre(n)))
+}
+
 /// `(P_n(t), P_n'(t))`.
 fn legendre(n: usize, t: f64) -> (f64, f64) {
     let mut p0 = 1.0;

@@ -6,13 +6,14 @@
 //! `c = cos theta`, `s = sin theta`; the minimum-norm solution is continuous in
 //! `theta` while the 6 x m matrix keeps full rank.
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::LevitationError;
 use crate::linear_model::{
-    CurrentWeighting, KMatrices, Suspension, Wrench, solve_equilibrium, weights_for,
+    CurrentWeighting, KMatrices, Suspension, euler_321, solve_equilibrium, weights_for,
 };
-use crate::volume::{CorePose, VolumeQuadrature, volume_wrench};
+use crate::volume::{ChargeQuadrature, VolumeQuadrature, charge_nodes, charge_sum};
 
 /// The rows of eq. 60 (divided by `v M`), in the order
 /// `[T_x, T_y, T_z, F_x, F_y, F_z]`, for the inertial K matrices.
@@ -55,7 +56,12 @@ pub struct YawOptions {
     pub step: f64,
     /// Choice of the equilibrium currents.
     pub weighting: CurrentWeighting,
-    /// Volume quadrature for the exact yaw torque; `None` skips it.
+    /// Quadrature for the exact yaw torque; `None` skips it. The volume
+    /// integral over the core is evaluated as the magnetization's surface
+    /// charges ([`crate::charge_wrench`], the same integral by the divergence
+    /// theorem), with the `axial` and `azimuthal` nodes given (the radial rule
+    /// is not needed: the charges sit on the curved face): for the default
+    /// 8 x 12 nodes within 1e-12 of the 8 x 5 x 12 volume rule.
     pub volume: Option<VolumeQuadrature>,
 }
 
@@ -79,8 +85,9 @@ pub struct YawPoint {
     pub currents: Vec<f64>,
     /// Largest `|I_n| / I_max,n`.
     pub utilization: f64,
-    /// Exact yaw torque (N m) by volume integration at the eq.-60 currents:
-    /// what the paper's model ignores (zero in the model by construction).
+    /// Exact yaw torque (N m) at the eq.-60 currents (the volume integral over
+    /// the core, see [`YawOptions::volume`]): what the paper's model ignores
+    /// (zero in the model by construction).
     pub exact_torque_z: Option<f64>,
     /// Exact yaw torque (N m) with the currents frozen at their 0-degree
     /// values: the torque the array exerts by itself as the core turns
@@ -113,6 +120,27 @@ impl YawSweep {
         self.points.get(self.worst)
     }
 
+    /// The largest `|T_z|` (N m) of the array with the currents frozen at
+    /// their 0-degree values over the sweep; `None` when the torque was not
+    /// computed ([`YawOptions::volume`] `None`).
+    pub fn largest_frozen_torque(&self) -> Option<f64> {
+        self.points
+            .iter()
+            .map(|p| p.frozen_torque_z.map(f64::abs))
+            .try_fold(0.0_f64, |m, t| t.map(|t| m.max(t)))
+            .filter(|_| !self.points.is_empty())
+    }
+
+    /// The largest `|T_z|` (N m) at the eq.-60 currents over the sweep; `None`
+    /// when the torque was not computed.
+    pub fn largest_exact_torque(&self) -> Option<f64> {
+        self.points
+            .iter()
+            .map(|p| p.exact_torque_z.map(f64::abs))
+            .try_fold(0.0_f64, |m, t| t.map(|t| m.max(t)))
+            .filter(|_| !self.points.is_empty())
+    }
+
     /// An error if some current exceeds its limit, naming the worst angle and
     /// coil.
     pub fn check_limits(&self) -> Result<(), LevitationError> {
@@ -135,6 +163,41 @@ impl YawSweep {
             limit: self.current_limits.get(n).copied().unwrap_or(f64::NAN),
         })
     }
+}
+
+/// The most angles a yaw sweep takes (a step of at least `2 pi / 1e6` rad).
+pub const MAX_YAW_ANGLES: usize = 1_000_000;
+
+/// The yaw torque `T_z` (N m, body axes) of every coil per ampere on the core
+/// at the centroid, turned by `angle` (rad) about `z`: the surface charges of
+/// `body` (body coordinates) with weights `weights` in each coil's exact field.
+fn coil_yaw_torques(
+    system: &Suspension,
+    body: &[[f64; 3]],
+    weights: &[f64],
+    angle: f64,
+) -> Result<Vec<f64>, LevitationError> {
+    let t = euler_321([0.0, 0.0, angle]);
+    let mut r = [[0.0; 3]; 3];
+    for (i, row) in r.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = t[j][i];
+        }
+    }
+    let global: Vec<[f64; 3]> = body
+        .iter()
+        .map(|pb| crate::linear_model::mat3_vec(&r, *pb))
+        .collect();
+    let mut b = vec![[0.0; 3]; global.len()];
+    system
+        .array()
+        .coils()
+        .iter()
+        .map(|coil| {
+            coil.field_per_ampere_at_points(&global, &mut b)?;
+            Ok(charge_sum(&r, body, weights, |n, _| b[n]).torque[2])
+        })
+        .collect()
 }
 
 /// The equilibrium currents from eq. 60 at yaw `theta` (rad).
@@ -178,8 +241,19 @@ fn solve_eq60(
 
 /// Equilibrium currents from `0` to `360` degrees (eq. 60), with limits
 /// checked (reported, not an error: see [`YawSweep::check_limits`]), the worst
-/// angle, and optionally the exact yaw torque by volume integration. O(N m^3)
-/// for N angles, plus O(N m Q) field expansions for Q volume nodes.
+/// angle, and optionally the exact yaw torque (the volume integral over the
+/// core as surface charges, [`YawOptions::volume`]) at the eq.-60 currents and
+/// with the currents frozen at their 0-degree values.
+///
+/// The field is linear in the currents, so the torque at any currents is
+/// `T_z = sum_n I_n tau_n(theta)` with `tau_n` the torque of coil `n` per
+/// ampere: one field evaluation per coil and charge node per angle serves
+/// both columns. The angles run in parallel (rayon); the result does not
+/// depend on the thread count.
+///
+/// Cost: O(N m^3) for N angles (eq. 60), plus N m Q field values (B only) for
+/// Q charge nodes: for the example (361 angles, 8 coils, 96 nodes) about 0.3
+/// s on one core (the benchmark `yaw`).
 pub fn yaw_sweep(system: &Suspension, options: &YawOptions) -> Result<YawSweep, LevitationError> {
     if !(options.step.is_finite() && options.step > 0.0) {
         return Err(LevitationError::InvalidParameter {
@@ -192,38 +266,55 @@ pub fn yaw_sweep(system: &Suspension, options: &YawOptions) -> Result<YawSweep, 
     let k = KMatrices::from_expansions(&system.expansions_per_ampere(0.0)?);
     let w = weights_for(system.array(), &options.weighting)?;
     let limits = system.array().current_limits();
-    let count = (core::f64::consts::TAU / options.step).round().max(1.0) as usize;
-    let mut points = Vec::with_capacity(count + 1);
-    let mut frozen: Option<Vec<f64>> = None;
-    for i in 0..=count {
-        let angle = core::f64::consts::TAU * i as f64 / count as f64;
-        let currents = solve_eq60(system, &k, &w, angle)?;
-        if frozen.is_none() {
-            frozen = Some(currents.clone());
+    let turns = core::f64::consts::TAU / options.step;
+    if turns > MAX_YAW_ANGLES as f64 {
+        return Err(LevitationError::InvalidParameter {
+            owner: "yaw sweep".into(),
+            parameter: "step",
+            value: options.step,
+            valid: "the angle step must give at most 1e6 angles over 360 deg (step >= 6.3e-6 rad)",
+        });
+    }
+    let count = turns.round().max(1.0) as usize;
+    let angles: Vec<f64> = (0..=count)
+        .map(|i| core::f64::consts::TAU * i as f64 / count as f64)
+        .collect();
+    let currents: Vec<Vec<f64>> = angles
+        .iter()
+        .map(|&angle| solve_eq60(system, &k, &w, angle))
+        .collect::<Result<_, _>>()?;
+    let torques: Option<Vec<Vec<f64>>> = match &options.volume {
+        Some(q) => {
+            let nodes = ChargeQuadrature {
+                axial: q.axial,
+                azimuthal: q.azimuthal,
+            };
+            let (body, weights) = charge_nodes(system.core(), &nodes)?;
+            Some(
+                angles
+                    .par_iter()
+                    .map(|&angle| coil_yaw_torques(system, &body, &weights, angle))
+                    .collect::<Result<_, _>>()?,
+            )
         }
+        None => None,
+    };
+    let frozen = currents.first().cloned().unwrap_or_default();
+    let dot = |i: &[f64], t: &[f64]| i.iter().zip(t).map(|(a, b)| a * b).sum::<f64>();
+    let mut points = Vec::with_capacity(angles.len());
+    for (n, (angle, currents)) in angles.into_iter().zip(currents).enumerate() {
         let utilization = currents
             .iter()
             .zip(&limits)
             .map(|(c, l)| c.abs() / l)
             .fold(0.0, f64::max);
-        let (exact_torque_z, frozen_torque_z) = match (&options.volume, &frozen) {
-            (Some(q), Some(i0)) => {
-                let pose = CorePose {
-                    position: [0.0; 3],
-                    angles: [0.0, 0.0, angle],
-                };
-                let ex: Wrench = volume_wrench(system.array(), system.core(), &pose, &currents, q)?;
-                let fr = volume_wrench(system.array(), system.core(), &pose, i0, q)?;
-                (Some(ex.torque[2]), Some(fr.torque[2]))
-            }
-            _ => (None, None),
-        };
+        let tau = torques.as_ref().and_then(|t| t.get(n));
         points.push(YawPoint {
             angle,
+            exact_torque_z: tau.map(|t| dot(&currents, t)),
+            frozen_torque_z: tau.map(|t| dot(&frozen, t)),
             currents,
             utilization,
-            exact_torque_z,
-            frozen_torque_z,
         });
     }
     let mut worst = 0;

@@ -955,3 +955,124 @@ fn digital_computation_delay_settles_and_tracks() {
     let e = Simulator::new(&s, &continuous).unwrap_err().to_string();
     assert!(e.contains("computation_delay"), "{e}");
 }
+
+/// Issue 11, item 7: the settling band is relative to the excursion. In the
+/// yaw360 scenario (digital controller, 8 s turn, 2 s hold) z rises by about
+/// 0.11 mm and moves by a few micrometres with the turn; the 2 % band (about 2
+/// micrometres) is reached only after the turn ends, not at 0.01 s as the old
+/// absolute 0.1 mm band said. The band is reported, and a run cut short while
+/// still moving has not settled.
+#[test]
+fn issue_11_settling_is_relative_to_the_excursion() {
+    let (s, mut o) = digital();
+    o.sample_interval = 0.01;
+    let sc = ScenarioKind::Yaw360.scenario(10.0, s.core().mass(), s.gravity());
+    let m = run(&s, &o, &sc).metrics;
+    println!("{m:?}");
+    assert_eq!(m.settle_fraction, 0.02);
+    assert!(
+        (m.settle_band_position - 0.02 * 1.11e-4).abs() < 0.1 * 0.02 * 1.11e-4,
+        "{m:?}"
+    );
+    let ts = m.settling_time.unwrap();
+    assert!(ts > 8.0 && ts < 9.0, "settling time {ts} s");
+    assert!(m.settled);
+    // Released from 5 mm and stopped after 0.15 s, still on its way: not settled.
+    let short = run(&s, &o, &Scenario::release([0.005; 3], 0.15)).metrics;
+    assert!(!short.settled, "{short:?}");
+}
+
+/// Issue 11, item 8: durations, sample intervals and steps implying more output
+/// samples or integration steps than the simulation allows are refused before
+/// the run with the option, the implied count and the limit.
+#[test]
+fn issue_11_sample_and_step_counts_are_bounded() {
+    use ambkit_levitation::LevitationError;
+    use ambkit_levitation::simulate::{MAX_SAMPLES, MAX_STEPS};
+    let (s, o) = digital();
+    let sim = Simulator::new(&s, &o).unwrap();
+    let refuse = |sim: &Simulator, sc: &Scenario| match sim.run(sc, &mut |_| {}) {
+        Err(LevitationError::TooManySteps {
+            option,
+            count,
+            limit,
+            ..
+        }) => (option, count, limit),
+        other => panic!("expected TooManySteps, got {other:?}"),
+    };
+    for duration in [1e5, 1e308] {
+        let (option, count, limit) = refuse(&sim, &Scenario::hold(duration));
+        assert_eq!((option, limit), ("sample_interval", MAX_SAMPLES));
+        assert!(count >= 1e8, "{count}");
+    }
+    let mut fine = o.clone();
+    fine.sample_interval = 1e-9;
+    let sim = Simulator::new(&s, &fine).unwrap();
+    assert_eq!(refuse(&sim, &Scenario::hold(10.0)).0, "sample_interval");
+    let mut rk4 = SimulationOptions::new(LqrWeights::bryson(30.0));
+    rk4.integrator = Integrator::Rk4 { step: 1e-12 };
+    let sim = Simulator::new(&s, &rk4).unwrap();
+    let (option, count, limit) = refuse(&sim, &Scenario::hold(10.0));
+    assert_eq!((option, limit), ("step", MAX_STEPS));
+    assert!((count - 1e13).abs() < 1.0e3);
+    // Non-finite or non-positive durations are invalid parameters, as before.
+    let sim = Simulator::new(&s, &o).unwrap();
+    for d in [f64::NAN, f64::INFINITY, 0.0, -1.0] {
+        let e = sim.run(&Scenario::hold(d), &mut |_| {}).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                LevitationError::InvalidParameter {
+                    parameter: "duration",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+}
+
+/// Issue 11, item 10: a gain-table step of 1000 degrees is an invalid option
+/// with its range; a sample time too slow for the fastest unstable pole (188.7
+/// 1/s, roll) is named with the numbers (20 ms with the delay: the Riccati
+/// equation fails at lambda T = 3.77; 1 s: refused before the design).
+#[test]
+fn issue_11_gain_step_and_slow_sample_times_are_bad_inputs() {
+    use ambkit_levitation::LevitationError;
+    let (s, mut o) = digital();
+    o.gain_step = 1000f64.to_radians();
+    let e = Simulator::new(&s, &o).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            LevitationError::InvalidParameter {
+                parameter: "gain_step",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("10 deg"), "{e}");
+    for (ts, delay) in [(0.02, true), (1.0, false)] {
+        let (_, mut o) = digital();
+        o.control = ControlMode::DigitalLqr {
+            sample_time: ts,
+            substeps: 1,
+        };
+        o.computation_delay = delay;
+        let sim = Simulator::new(&s, &o).unwrap();
+        match sim.run(&Scenario::release([0.001; 3], 0.1), &mut |_| {}) {
+            Err(LevitationError::SampleTimeTooSlow {
+                sample_time,
+                pole,
+                growth,
+                ..
+            }) => {
+                assert_eq!(sample_time, ts);
+                assert!((pole - 188.68).abs() < 0.01, "{pole}");
+                assert!((growth - (pole * ts).exp()).abs() <= 1e-9 * growth);
+            }
+            other => panic!("{ts} s: expected SampleTimeTooSlow, got {other:?}"),
+        }
+    }
+}

@@ -129,3 +129,106 @@ fn frozen_current_yaw_torque_is_periodic_in_four_theta() {
     }
     assert!(t[0].abs() < 1e-6 * peak && t[3].abs() < 1e-6 * peak);
 }
+
+/// Issue 11, item 9: the fast torque columns (every coil's field per ampere at the
+/// surface charges, combined with each current vector) equal the volume integral
+/// of `volume_wrench` at the same currents at every 30 deg, to 1e-10 of the torque
+/// scale m_c g l (measured 7.8e-12: 4.5e-13 N m, 4e-9 of the 1.1e-4 N m peak; the
+/// two quadratures of the same integral).
+#[test]
+fn issue_11_fast_yaw_torque_equals_the_volume_integral() {
+    use ambkit_levitation::{CorePose, volume_wrench};
+    let s = Suspension::lgmss_example(0.10).unwrap();
+    let opts = YawOptions {
+        step: 30f64.to_radians(),
+        ..YawOptions::default()
+    };
+    let sweep = yaw_sweep(&s, &opts).unwrap();
+    let q = VolumeQuadrature::default();
+    let i0 = sweep.points[0].currents.clone();
+    let mut peak: f64 = 0.0;
+    let mut err: f64 = 0.0;
+    for p in &sweep.points {
+        let pose = CorePose {
+            position: [0.0; 3],
+            angles: [0.0, 0.0, p.angle],
+        };
+        let exact = volume_wrench(s.array(), s.core(), &pose, &p.currents, &q).unwrap();
+        let frozen = volume_wrench(s.array(), s.core(), &pose, &i0, &q).unwrap();
+        peak = peak.max(frozen.torque[2].abs());
+        err = err
+            .max((exact.torque[2] - p.exact_torque_z.unwrap()).abs())
+            .max((frozen.torque[2] - p.frozen_torque_z.unwrap()).abs());
+    }
+    let scale = s.core().mass() * s.gravity() * s.core().length();
+    println!("peak {peak:e} N m, largest difference {err:e} N m, scale {scale:e} N m");
+    assert!(peak > 0.0 && err <= 1e-10 * scale, "{err:e} vs {scale:e}");
+    assert!(err <= 1e-8 * peak, "{err:e} vs {peak:e}");
+    assert_eq!(
+        sweep.largest_frozen_torque(),
+        Some(
+            sweep
+                .points
+                .iter()
+                .map(|p| p.frozen_torque_z.unwrap().abs())
+                .fold(0.0, f64::max)
+        )
+    );
+}
+
+/// Issue 11, item 6: without the torque column the largest torque is not
+/// computed (`None`), not 0 N m.
+#[test]
+fn issue_11_no_torque_means_not_computed() {
+    let s = Suspension::lgmss_example(0.10).unwrap();
+    let sweep = yaw_sweep(
+        &s,
+        &YawOptions {
+            volume: None,
+            step: 10f64.to_radians(),
+            ..YawOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(sweep.largest_frozen_torque(), None);
+    assert_eq!(sweep.largest_exact_torque(), None);
+    // A step giving more than a million angles is refused, not allocated.
+    let err = yaw_sweep(
+        &s,
+        &YawOptions {
+            volume: None,
+            step: 1e-9,
+            ..YawOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("step"), "{err}");
+}
+
+/// The batched field of a thick coil (blocks of 16 points, the most quadrature
+/// nodes of the block) equals the point-by-point field to 1e-13 of its size.
+#[test]
+fn issue_11_batched_thick_coil_field_matches_point_by_point() {
+    let s = Suspension::lgmss_example(0.10).unwrap();
+    let points: Vec<[f64; 3]> = (0..37)
+        .map(|k| {
+            let t = 0.37 * k as f64;
+            [
+                0.02 * t.cos(),
+                0.015 * (1.3 * t).sin(),
+                0.01 * (0.7 * t).cos(),
+            ]
+        })
+        .collect();
+    for coil in s.array().coils() {
+        let mut out = vec![[0.0; 3]; points.len()];
+        coil.field_per_ampere_at_points(&points, &mut out).unwrap();
+        for (p, b) in points.iter().zip(&out) {
+            let one = coil.field_per_ampere(*p).unwrap();
+            let size = one.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            for c in 0..3 {
+                assert!((b[c] - one[c]).abs() <= 1e-13 * size, "{b:?} vs {one:?}");
+            }
+        }
+    }
+}

@@ -66,6 +66,17 @@ pub fn summary_table(result: &SimulationResult) -> Result<Table> {
             },
             "s",
         ),
+        (
+            "settling band, position (fraction of the peak deviation)",
+            Cell::from(1e3 * m.settle_band_position),
+            "mm",
+        ),
+        (
+            "settling band, attitude",
+            Cell::from(m.settle_band_angle.to_degrees()),
+            "deg",
+        ),
+        ("settling band fraction", Cell::from(m.settle_fraction), ""),
         ("steps", Cell::from(result.stats.steps as i64), ""),
         (
             "rejected steps",

@@ -108,13 +108,9 @@ pub fn report_section(model: &LgmssModel) -> Result<ambkit_report::Section, CliE
             .table(render::open_loop_table(&ol)?)
             .table(render::closed_loop_table(&design)?),
     );
-    // Without the exact torque by volume integration (see `ambkit lgmss yaw`), to
-    // keep the report fast.
-    let options = YawOptions {
-        volume: None,
-        ..YawOptions::default()
-    };
-    let sweep = yaw_sweep(&model.suspension, &options)?;
+    // With the exact yaw torque (the volume integral as surface charges, about
+    // 0.3 s for the example), as `ambkit lgmss yaw`.
+    let sweep = yaw_sweep(&model.suspension, &YawOptions::default())?;
     let svg = render::yaw_currents_svg(
         &format!("Equilibrium currents vs yaw: {}", model.display_name()),
         &sweep,

@@ -59,6 +59,13 @@ struct SimulateOutput {
     saturated: bool,
     settled: bool,
     settling_time_s: Option<f64>,
+    /// The settling band as a fraction of the peak deviation from the final value.
+    settle_fraction: f64,
+    /// The position band (m): `settle_fraction` of the centroid's largest
+    /// distance from its final position.
+    settle_band_position_m: f64,
+    /// The attitude band (deg), likewise.
+    settle_band_angle_deg: f64,
     final_position_error_m: f64,
     final_attitude_error_deg: f64,
     steps: usize,
@@ -104,9 +111,19 @@ pub fn verdict(r: &SimulationResult) -> String {
         fmt(m.max_attitude_error.to_degrees()),
         fmt(m.max_current_ratio),
         if m.saturated { " (saturated)" } else { "" },
-        match (m.settled, m.settling_time) {
-            (true, Some(t)) => format!("settled after {} s", fmt(t)),
-            _ => "NOT settled".to_string(),
+        {
+            let band = format!(
+                "{} % of the peak deviation from the final value: {} mm, {} deg",
+                fmt(100.0 * m.settle_fraction),
+                fmt(1e3 * m.settle_band_position),
+                fmt(m.settle_band_angle.to_degrees())
+            );
+            match (m.settled, m.settling_time) {
+                (true, Some(t)) => format!("settled after {} s (within {band})", fmt(t)),
+                _ => format!(
+                    "NOT settled within the run (not within {band} over its last twentieth)"
+                ),
+            }
         }
     )
 }
@@ -293,6 +310,9 @@ pub fn run(args: &LgmssSimulateArgs) -> Result<(), CliError> {
             saturated: m.saturated,
             settled: m.settled,
             settling_time_s: m.settling_time,
+            settle_fraction: m.settle_fraction,
+            settle_band_position_m: m.settle_band_position,
+            settle_band_angle_deg: m.settle_band_angle.to_degrees(),
             final_position_error_m: m.final_position_error,
             final_attitude_error_deg: m.final_attitude_error.to_degrees(),
             steps: result.stats.steps,

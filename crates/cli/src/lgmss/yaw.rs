@@ -1,6 +1,7 @@
 //! `ambkit lgmss yaw FILE [--plot currents.svg]`: equilibrium currents versus yaw
 //! angle 0..360 deg (eq. 60), the current limits, the worst angle, and the yaw torque
-//! the array exerts by itself (exact volume integration; the paper ignores it).
+//! the array exerts by itself (the exact volume integral, as surface charges; the
+//! paper ignores it).
 
 use ambkit_levitation::{YawOptions, YawSweep, yaw_sweep};
 use ambkit_report::levitation as render;
@@ -27,6 +28,11 @@ struct YawOutput {
     utilization: Vec<f64>,
     exact_torque_z_N_m: Vec<Option<f64>>,
     frozen_current_torque_z_N_m: Vec<Option<f64>>,
+    /// The largest `|T_z|` with the currents frozen at 0 deg; `null` with
+    /// `--no-torque` (not computed).
+    largest_frozen_current_torque_z_N_m: Option<f64>,
+    /// The largest `|T_z|` at the eq.-60 currents; `null` with `--no-torque`.
+    largest_exact_torque_z_N_m: Option<f64>,
     worst_angle_deg: f64,
     worst_coil: String,
     worst_utilization: f64,
@@ -43,13 +49,12 @@ pub fn verdict(sweep: &YawSweep) -> String {
         .coil_names
         .get(sweep.worst_coil)
         .map_or("?", String::as_str);
-    let frozen = sweep
-        .points
-        .iter()
-        .filter_map(|p| p.frozen_torque_z)
-        .fold(0.0_f64, |m, t| m.max(t.abs()));
+    let frozen = match sweep.largest_frozen_torque() {
+        Some(t) => format!("{} N m", fmt(t)),
+        None => "not computed (--no-torque)".to_string(),
+    };
     format!(
-        "{} angles from 0 to 360 deg; every current {} its limit; worst angle {} deg (coil '{}', |I|/limit = {}); largest current change between neighbouring angles {} A; largest yaw torque of the array with the currents frozen at their 0-deg values {} N m.",
+        "{} angles from 0 to 360 deg; every current {} its limit; worst angle {} deg (coil '{}', |I|/limit = {}); largest current change between neighbouring angles {} A; largest yaw torque of the array with the currents frozen at their 0-deg values: {}.",
         sweep.points.len(),
         if sweep.within_limits {
             "within"
@@ -60,7 +65,7 @@ pub fn verdict(sweep: &YawSweep) -> String {
         coil,
         fmt(w.utilization),
         fmt(sweep.max_step_change),
-        fmt(frozen),
+        frozen,
     )
 }
 
@@ -93,6 +98,8 @@ pub fn run(args: &LgmssYawArgs) -> Result<(), CliError> {
             utilization: sweep.points.iter().map(|p| p.utilization).collect(),
             exact_torque_z_N_m: sweep.points.iter().map(|p| p.exact_torque_z).collect(),
             frozen_current_torque_z_N_m: sweep.points.iter().map(|p| p.frozen_torque_z).collect(),
+            largest_frozen_current_torque_z_N_m: sweep.largest_frozen_torque(),
+            largest_exact_torque_z_N_m: sweep.largest_exact_torque(),
             worst_angle_deg: worst.map_or(f64::NAN, |p| p.angle.to_degrees()),
             worst_coil: sweep
                 .coil_names

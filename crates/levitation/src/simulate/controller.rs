@@ -67,6 +67,12 @@ pub(crate) struct GainTable {
     pub width: usize,
 }
 
+/// The largest `lambda ts` (fastest unstable open-loop pole times the sample
+/// time) a digital design is attempted for: `e^(lambda ts)` then reaches
+/// `1/sqrt(eps)` (about 6.7e7), beyond which the zero-order-hold model and
+/// the discrete Riccati equation lose all accuracy.
+pub const MAX_POLE_SAMPLE_PRODUCT: f64 = 18.0;
+
 /// The discrete LQR of the linear model at one yaw: `A`, `B` discretized by
 /// the zero-order hold at `ts`, then [`ambkit_lti::lqr::dlqr`] with the same
 /// `Q` and `R` as the continuous design (the sampled cost
@@ -86,13 +92,27 @@ fn discrete_gain(
             source,
         }
     };
-    let sys = ambkit_lti::StateSpace::new(
-        lin.a_matrix(),
-        lin.b_matrix(),
-        Mat::zeros(1, 12),
-        Mat::zeros(1, m),
-    )
-    .map_err(lti("plant"))?;
+    // The fastest unstable open-loop pole against the sample time: beyond
+    // e^(lambda ts) = 1/sqrt(eps) the zero-order hold itself cannot represent
+    // the plant, and a Riccati failure with lambda ts > 1 is the sample time's
+    // fault (the state grows e-fold within a sample), both bad input.
+    let a = lin.a_matrix();
+    let fastest = ambkit_lti::eigen::eigenvalues(&a)
+        .map_err(lti("open-loop poles"))?
+        .iter()
+        .map(|l| l.re)
+        .fold(0.0, f64::max);
+    let too_slow = || LevitationError::SampleTimeTooSlow {
+        sample_time: ts,
+        pole: fastest,
+        growth: (fastest * ts).exp(),
+        limit: 1.0 / fastest,
+    };
+    if fastest * ts > MAX_POLE_SAMPLE_PRODUCT {
+        return Err(too_slow());
+    }
+    let sys = ambkit_lti::StateSpace::new(a, lin.b_matrix(), Mat::zeros(1, 12), Mat::zeros(1, m))
+        .map_err(lti("plant"))?;
     let d = ambkit_lti::discretize::discretize(
         &sys,
         ts,
@@ -124,8 +144,16 @@ fn discrete_gain(
         (d.phi.clone(), d.gamma.clone(), q)
     };
     let width = phi.nrows();
-    let design =
-        ambkit_lti::lqr::dlqr(&phi, &gamma, &q, &r, None).map_err(lti("Riccati equation"))?;
+    let design = ambkit_lti::lqr::dlqr(&phi, &gamma, &q, &r, None).map_err(|source| {
+        if fastest * ts > 1.0 {
+            too_slow()
+        } else {
+            LevitationError::Linear {
+                context: context("Riccati equation"),
+                source,
+            }
+        }
+    })?;
     Ok((0..m)
         .map(|n| (0..width).map(|j| design.gain[(n, j)]).collect())
         .collect())

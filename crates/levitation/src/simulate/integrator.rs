@@ -486,6 +486,17 @@ pub(crate) fn integrate<S: OdeSystem>(
             let span = t_end - t0;
             let mut h = max_step.min(1e-4).min(span.max(f64::MIN_POSITIVE));
             while t < t_end - 1e-12 * span.max(1.0) {
+                if (stats.steps + stats.rejected) as u64 >= super::MAX_STEPS {
+                    return Err(LevitationError::TooManySteps {
+                        owner: format!("adaptive integration at t = {t} s"),
+                        option: "rtol",
+                        interval: h,
+                        duration: span,
+                        count: (stats.steps + stats.rejected) as f64,
+                        what: "integration steps (accepted and rejected) so far",
+                        limit: super::MAX_STEPS,
+                    });
+                }
                 h = h.min(max_step).min(t_end - t);
                 if h < 1e-14 * t.abs().max(1.0) {
                     return Err(LevitationError::Numerical {

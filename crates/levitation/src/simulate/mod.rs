@@ -167,18 +167,62 @@ pub struct SimulationOptions {
     /// Largest allowed distance of the centroid from the origin (m); the run
     /// stops with an error beyond it.
     pub max_excursion: f64,
-    /// Settling band for the position error about its final value (m).
+    /// Settling band, as a fraction of the peak deviation from the final
+    /// value: the run has settled once the position stays within
+    /// `settle_fraction` of its largest distance from its final value, and the
+    /// attitude error likewise (default 0.02, the 2 % band). See
+    /// [`SimulationMetrics::settling_time`].
+    #[serde(default = "default_settle_fraction")]
+    pub settle_fraction: f64,
+    /// Floor of the position settling band (m): the band is never narrower
+    /// than this, so a run with no motion to speak of is not judged on
+    /// rounding noise (default 1e-8 m, ten times the integrator's absolute
+    /// tolerance).
     pub settle_position: f64,
-    /// Settling band for the attitude error about its final value (rad).
+    /// Floor of the attitude settling band (rad), as `settle_position`
+    /// (default 1e-7 rad).
     pub settle_angle: f64,
 }
+
+fn default_settle_fraction() -> f64 {
+    DEFAULT_SETTLE_FRACTION
+}
+
+/// The most output samples one run records (each about 300 bytes, so some
+/// 300 MB): a duration and `sample_interval` implying more are refused
+/// ([`LevitationError::TooManySteps`]).
+pub const MAX_SAMPLES: u64 = 1_000_000;
+
+/// The most integration steps one run takes (fixed-step RK4 or Rosenbrock,
+/// the digital controller's RK4 substeps, and the adaptive Dormand-Prince,
+/// whose `duration / max_step` is checked before the run and whose accepted
+/// plus rejected steps are counted during it): some minutes of computing.
+pub const MAX_STEPS: u64 = 100_000_000;
+
+/// The coarsest gain-table grid (rad): 10 degrees. The gains are interpolated
+/// linearly over the yaw grid, and those of the example array change by a
+/// large fraction over 45 degrees (a quarter of its 90-degree period); the
+/// default grid is 2 degrees.
+pub const MAX_GAIN_STEP: f64 = 10.0 * core::f64::consts::PI / 180.0;
+
+/// The most gain-table entries one run designs (one LQR each, about 0.1 ms):
+/// a commanded yaw range over `gain_step` implying more is refused.
+pub const MAX_GAIN_ENTRIES: u64 = 100_000;
+
+/// A run has settled when its settling time is at most this fraction of the
+/// duration (it then stayed within the bands over the last twentieth of the
+/// run, longer than a steady drift could stay within the 2 % band).
+pub const SETTLED_BEFORE: f64 = 0.95;
+
+/// The default settling band: 2 % of the peak deviation from the final value.
+pub const DEFAULT_SETTLE_FRACTION: f64 = 0.02;
 
 impl SimulationOptions {
     /// Defaults with the given LQR weights: expansion model with the
     /// finite-size force term, fitted fields of degree 6, Dormand-Prince
     /// (`rtol 1e-6`, `atol 1e-9`), 1 ms samples, minimum-norm currents, a
     /// 2-degree gain table, yaw feed-forward on, 20 mm allowed excursion,
-    /// settling bands 0.1 mm and 0.1 degree.
+    /// settling within 2 % of the peak deviation (floors 1e-8 m and 1e-7 rad).
     pub fn new(weights: LqrWeights) -> Self {
         Self {
             force_model: ForceModel::Expansion,
@@ -193,8 +237,9 @@ impl SimulationOptions {
             force_second_moment: true,
             computation_delay: false,
             max_excursion: 0.02,
-            settle_position: 1e-4,
-            settle_angle: 0.1f64.to_radians(),
+            settle_fraction: DEFAULT_SETTLE_FRACTION,
+            settle_position: 1e-8,
+            settle_angle: 1e-7,
         }
     }
 
@@ -249,6 +294,14 @@ impl SimulationOptions {
             self.gain_step,
             "the gain-table step must be finite and > 0 rad",
         )?;
+        if self.gain_step > MAX_GAIN_STEP {
+            return Err(LevitationError::InvalidParameter {
+                owner: "simulation options".into(),
+                parameter: "gain_step",
+                value: self.gain_step,
+                valid: "the gain-table step must be at most 10 deg (0.1745 rad): the LQR gains are interpolated linearly between its grid points",
+            });
+        }
         check(
             "max_excursion",
             self.max_excursion,
@@ -257,13 +310,21 @@ impl SimulationOptions {
         check(
             "settle_position",
             self.settle_position,
-            "the settling band must be finite and > 0 m",
+            "the floor of the settling band must be finite and > 0 m",
         )?;
         check(
             "settle_angle",
             self.settle_angle,
-            "the settling band must be finite and > 0 rad",
+            "the floor of the settling band must be finite and > 0 rad",
         )?;
+        if !(self.settle_fraction > 0.0 && self.settle_fraction < 1.0) {
+            return Err(LevitationError::InvalidParameter {
+                owner: "simulation options".into(),
+                parameter: "settle_fraction",
+                value: self.settle_fraction,
+                valid: "the settling band is a fraction of the peak deviation in (0, 1), e.g. 0.02",
+            });
+        }
         if self.computation_delay && !matches!(self.control, ControlMode::DigitalLqr { .. }) {
             return Err(LevitationError::InvalidParameter {
                 owner: "simulation options".into(),
@@ -329,12 +390,27 @@ pub struct SimulationMetrics {
     pub final_position_error: f64,
     /// Attitude error at the end (rad).
     pub final_attitude_error: f64,
-    /// From this time on (s), every pose error stays within the settling
-    /// bands of its final value.
+    /// From this time on (s) the position stays within
+    /// [`Self::settle_band_position`] of its final value and the attitude
+    /// error within [`Self::settle_band_angle`] of its final value (the first
+    /// sample after the last one outside either band).
     pub settling_time: Option<f64>,
-    /// True when the settling time is at most 80 % of the duration (the
-    /// errors held still over at least the last fifth of the run).
+    /// True when the settling time is at most [`SETTLED_BEFORE`] (95 %) of the
+    /// duration: the errors stayed within their bands over at least the last
+    /// twentieth of the run. A run still moving at its end has not settled: a
+    /// steady drift over the run leaves the 2 % band within its last 2 %.
     pub settled: bool,
+    /// The position band (m): the settling fraction (2 %) of the largest
+    /// distance of the centroid from its final position, at least the floor.
+    #[serde(default)]
+    pub settle_band_position: f64,
+    /// The attitude band (rad): the settling fraction of the largest rotation
+    /// of the attitude error away from its final value, at least the floor.
+    #[serde(default)]
+    pub settle_band_angle: f64,
+    /// The settling fraction the bands used.
+    #[serde(default)]
+    pub settle_fraction: f64,
 }
 
 /// The result of [`Simulator::run`].
@@ -475,6 +551,7 @@ impl Simulator {
         progress: &mut dyn FnMut(f64),
     ) -> Result<SimulationResult, LevitationError> {
         scenario.validate()?;
+        self.check_counts(scenario)?;
         let system = &self.system;
         let m = system.array().len();
         let sample_time = match self.options.control {
@@ -604,6 +681,73 @@ impl Simulator {
             stats,
             fit_error: self.fitted.as_ref().map(FittedField::error),
         })
+    }
+}
+
+impl Simulator {
+    /// Refuses a run whose output samples or integration steps would exceed
+    /// [`MAX_SAMPLES`] or [`MAX_STEPS`], naming the interval option, the
+    /// implied count and the limit.
+    fn check_counts(&self, scenario: &Scenario) -> Result<(), LevitationError> {
+        let duration = scenario.duration;
+        let over = |option: &'static str, interval: f64, per: f64, what, limit: u64| {
+            let count = duration / interval * per;
+            if count.is_finite() && count <= limit as f64 {
+                Ok(())
+            } else {
+                Err(LevitationError::TooManySteps {
+                    owner: format!("scenario '{}'", scenario.name),
+                    option,
+                    interval,
+                    duration,
+                    count,
+                    what,
+                    limit,
+                })
+            }
+        };
+        let o = &self.options;
+        let (lo, hi) = scenario.command.yaw_range();
+        let entries = ((hi - lo) / o.gain_step).abs() + 2.0;
+        if !(entries.is_finite() && entries <= MAX_GAIN_ENTRIES as f64) {
+            return Err(LevitationError::InvalidParameter {
+                owner: format!("scenario '{}'", scenario.name),
+                parameter: "gain_step",
+                value: o.gain_step,
+                valid: "the gain-table step must give at most 100000 grid points over the commanded yaw range (for a 360-degree turn a step of at least 6.3e-5 rad, 0.0036 deg)",
+            });
+        }
+        over(
+            "sample_interval",
+            o.sample_interval,
+            1.0,
+            "output samples",
+            MAX_SAMPLES,
+        )?;
+        match o.control {
+            ControlMode::DigitalLqr {
+                sample_time,
+                substeps,
+            } => over(
+                "sample_time",
+                sample_time,
+                substeps as f64,
+                "integration steps (RK4 substeps of the controller samples)",
+                MAX_STEPS,
+            ),
+            _ => match o.integrator {
+                Integrator::Rk4 { step } | Integrator::Rosenbrock { step } => {
+                    over("step", step, 1.0, "integration steps", MAX_STEPS)
+                }
+                Integrator::DormandPrince { max_step, .. } => over(
+                    "max_step",
+                    max_step,
+                    1.0,
+                    "integration steps (at least, at the largest step)",
+                    MAX_STEPS,
+                ),
+            },
+        }
     }
 }
 
@@ -1107,16 +1251,37 @@ fn metrics(
             max_i = max_i.max(c.abs() / l);
         }
     }
+    // Deviations from the final values: the centroid's distance from its
+    // final position, and the rotation between the attitude error and its
+    // final value.
+    let (mut band_p, mut band_a) = (options.settle_position, options.settle_angle);
     let settling_time = samples.last().and_then(|last| {
         let fp = [last.state[0], last.state[1], last.state[2]];
-        let fa = last.attitude_error;
-        let inside = |s: &SimulationSample| {
-            (0..3).all(|i| (s.state[i] - fp[i]).abs() <= options.settle_position)
-                && (0..3).all(|i| (s.attitude_error[i] - fa[i]).abs() <= options.settle_angle)
+        let fa = euler_321(last.attitude_error);
+        let dev_p = |s: &SimulationSample| {
+            (0..3)
+                .map(|i| (s.state[i] - fp[i]).powi(2))
+                .sum::<f64>()
+                .sqrt()
         };
+        let dev_a = |s: &SimulationSample| {
+            let e = euler_321(s.attitude_error);
+            // R_e R_f^T: the rotation from the final attitude error to this one.
+            let mut rel = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    rel[i][j] = (0..3).map(|k| e[i][k] * fa[j][k]).sum();
+                }
+            }
+            rotation_angle(&rel)
+        };
+        let peak_p = samples.iter().map(dev_p).fold(0.0, f64::max);
+        let peak_a = samples.iter().map(dev_a).fold(0.0, f64::max);
+        band_p = (options.settle_fraction * peak_p).max(options.settle_position);
+        band_a = (options.settle_fraction * peak_a).max(options.settle_angle);
         let mut t = None;
         for s in samples.iter().rev() {
-            if inside(s) {
+            if dev_p(s) <= band_p && dev_a(s) <= band_a {
                 t = Some(s.time);
             } else {
                 break;
@@ -1131,7 +1296,10 @@ fn metrics(
         saturated: max_i >= 1.0 - 1e-12,
         final_position_error: samples.last().map_or(0.0, pos_err),
         final_attitude_error: samples.last().map_or(0.0, att_err),
-        settled: settling_time.is_some_and(|t| t <= 0.8 * duration),
+        settled: settling_time.is_some_and(|t| t <= SETTLED_BEFORE * duration),
         settling_time,
+        settle_band_position: band_p,
+        settle_band_angle: band_a,
+        settle_fraction: options.settle_fraction,
     }
 }
