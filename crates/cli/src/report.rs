@@ -13,7 +13,7 @@ use ambkit_lti::freqresp::{FrequencyOptions, frequency_response};
 use ambkit_lti::margins::margins;
 use ambkit_lti::time_response::{ResponseOptions, step};
 use ambkit_lti::{StateSpace, Timebase};
-use ambkit_model::{LtiModel, LtiSystem, parse_lti_model};
+use ambkit_model::{LtiModel, LtiSystem, ModelRole, parse_lti_model};
 use ambkit_report::lti as render;
 use ambkit_report::{HtmlReport, Section};
 
@@ -209,12 +209,22 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
                 .preformatted(render::difference_equation_text(&raw, &rec)?),
         );
     }
-    if sys.is_siso() {
-        let m = margins(&sys)?;
-        section = section.subsection(
-            Section::new("Stability margins (model taken as the loop L, negative feedback)")
-                .preformatted(render::margins_text(&m)?),
-        );
+    // Margins are distances of a loop transfer L from -1; for a plant or a
+    // controller they mean nothing, so only a model declared a loop gets them.
+    match (sys.is_siso(), model.role) {
+        (true, ModelRole::Loop) => {
+            let m = margins(&sys)?;
+            section = section.subsection(
+                Section::new("Stability margins (the loop L, negative feedback)")
+                    .preformatted(render::margins_text(&m)?),
+            );
+        }
+        (true, ModelRole::System) => {
+            section = section.subsection(Section::new("Stability margins").paragraph(
+                "Not computed: the model is not declared a loop transfer (margins of a plant or a controller alone are meaningless). Declare an open loop L = plant x controller with `role = \"loop\"` in its [model] table.",
+            ));
+        }
+        (false, _) => {}
     }
     Ok(section)
 }

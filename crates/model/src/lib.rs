@@ -72,8 +72,8 @@ pub use lgmss_model::{
     parse_lgmss_model,
 };
 pub use lti_model::{
-    LtiModel, LtiSystem, MODEL_KEYS, ModelInfo, STATE_SPACE_KEYS, TOP_LEVEL_KEYS,
-    TRANSFER_FUNCTION_KEYS, load_lti_model, parse_lti_model,
+    LTI_MODEL_KEYS, LtiModel, LtiSystem, MODEL_KEYS, ModelInfo, ModelRole, STATE_SPACE_KEYS,
+    TOP_LEVEL_KEYS, TRANSFER_FUNCTION_KEYS, load_lti_model, parse_lti_model,
 };
 pub use rotor_model::{
     AMB_ACTUATOR_KEYS, CONTROLLER_FACTOR_KINDS, CONTROLLER_KEYS, DIGITAL_KEYS, FeedbackSign,

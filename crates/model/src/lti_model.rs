@@ -17,6 +17,20 @@ use crate::units::Dimension;
 pub const TOP_LEVEL_KEYS: &[&str] = &["model", "transfer_function", "state_space"];
 /// Keys valid in `[model]`.
 pub const MODEL_KEYS: &[&str] = &["name", "description"];
+/// Keys valid in `[model]` of an LTI model file: [`MODEL_KEYS`] and `role`.
+pub const LTI_MODEL_KEYS: &[&str] = &["name", "description", "role"];
+
+/// What an LTI model file's system is, from `[model] role`: it decides which
+/// analyses apply (gain and phase margins only to a loop).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum ModelRole {
+    /// A plant, controller or any other system (`role = "system"`, the default).
+    #[default]
+    System,
+    /// An open-loop transfer `L = plant x controller` closed by unity negative
+    /// feedback (`role = "loop"`): the input of gain and phase margins.
+    Loop,
+}
 /// Keys valid in `[transfer_function]`.
 pub const TRANSFER_FUNCTION_KEYS: &[&str] = &["numerator", "denominator", "sample_time"];
 /// Keys valid in `[state_space]`.
@@ -73,6 +87,8 @@ pub struct LtiModel {
     pub file: String,
     /// Metadata from `[model]`.
     pub info: ModelInfo,
+    /// `[model] role`: a loop transfer (margins apply) or any other system.
+    pub role: ModelRole,
     /// The system.
     pub system: LtiSystem,
 }
@@ -149,7 +165,10 @@ pub fn parse_lti_model(source: &str, name: &str, base_dir: &Path) -> Result<LtiM
     let root = parse_document(source, name)?;
     let mut cx = Context::new(source);
     let top = Table::root(&mut cx, &root, TOP_LEVEL_KEYS);
-    let info = read_info(&mut cx, &top);
+    let (info, role) = match read_lti_info(&mut cx, &top) {
+        Some((info, role)) => (Some(info), role),
+        None => (None, ModelRole::default()),
+    };
     let system = match (top.get("transfer_function"), top.get("state_space")) {
         (Some(tf), Some(_)) => {
             // Still read the transfer function so its own problems are reported.
@@ -183,6 +202,7 @@ pub fn parse_lti_model(source: &str, name: &str, base_dir: &Path) -> Result<LtiM
         (Some(info), Some(system)) => Some(LtiModel {
             file: name.to_string(),
             info,
+            role,
             system,
         }),
         _ => None,
@@ -208,10 +228,44 @@ impl<T> Read<T> {
 
 /// Reads the optional `[model]` table (name, description), shared by every model kind.
 pub(crate) fn read_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<ModelInfo> {
-    let Some(node) = top.get("model") else {
-        return Some(ModelInfo::default());
+    read_info_keys(cx, top, MODEL_KEYS).map(|(info, _)| info)
+}
+
+/// `[model]` of an LTI model file: the metadata and `role` ("system" or "loop").
+fn read_lti_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<(ModelInfo, ModelRole)> {
+    let (info, role) = read_info_keys(cx, top, LTI_MODEL_KEYS)?;
+    let Some((text, span)) = role else {
+        return Some((info, ModelRole::System));
     };
-    let table = Table::open(cx, top, "model", node, MODEL_KEYS)?;
+    match text.as_str() {
+        "system" => Some((info, ModelRole::System)),
+        "loop" => Some((info, ModelRole::Loop)),
+        other => {
+            cx.push(
+                Issue::new(
+                    IssueKind::OutOfRange,
+                    format!("`model.role` is {other:?}, but it must be \"system\" or \"loop\""),
+                )
+                .at(span, "unknown role")
+                .key("model.role")
+                .help("role = \"loop\" declares an open loop L = plant x controller (gain and phase margins apply); \"system\" (the default) anything else"),
+            );
+            None
+        }
+    }
+}
+
+/// `[model]` with the valid keys `keys`: the metadata, and the `role` string with
+/// its span when given (and allowed).
+fn read_info_keys(
+    cx: &mut Context<'_>,
+    top: &Table<'_, '_>,
+    keys: &[&str],
+) -> Option<(ModelInfo, Option<(String, Range<usize>)>)> {
+    let Some(node) = top.get("model") else {
+        return Some((ModelInfo::default(), None));
+    };
+    let table = Table::open(cx, top, "model", node, keys)?;
     let mut ok = true;
     let mut text = |key: &str| match table.get(key) {
         None => None,
@@ -225,7 +279,12 @@ pub(crate) fn read_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<Mod
         name: text("name"),
         description: text("description"),
     };
-    ok.then_some(info)
+    let role = if keys.contains(&"role") {
+        text("role").zip(table.get("role").map(|n| n.span()))
+    } else {
+        None
+    };
+    ok.then_some((info, role))
 }
 
 /// `sample_time`: absent means continuous time; otherwise a positive time.
