@@ -69,6 +69,8 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Model(_) | CliError::Argument { .. } => 2,
+            // A problem too large to allocate is bad input, not a failed analysis.
+            CliError::Analysis(ambkit_lti::LtiError::TooLarge { .. }) => 2,
             CliError::Analysis(_) | CliError::Render(_) | CliError::Write { .. } => 1,
             CliError::Magnetics(e) => match e {
                 ambkit_magnetics::MagneticsError::Singular(_)
