@@ -4,12 +4,15 @@
 //! currents and with the currents frozen at 0 deg, for the example array
 //! (`Suspension::lgmss_example(0.10)`, the file's configuration).
 //!
-//! Measured on the 2-core reference machine (shared): before issue 11 (two volume
-//! integrals of 480 nodes per angle with second-order jets of every coil) about
-//! 109 s of CPU; see the report of issue 11 for the median after.
+//! Before issue 11 each angle took two volume integrals of 480 nodes with the
+//! second-order jets of every coil (`old_volume_pair_per_angle`, the old cost of
+//! one angle: times 361 for the sweep, about 109 s of CPU as reported); now one
+//! field value per coil and charge node serves both torque columns.
 #![allow(clippy::unwrap_used, missing_docs, reason = "bench")]
 
-use ambkit_levitation::{Suspension, YawOptions, yaw_sweep};
+use ambkit_levitation::{
+    CorePose, Suspension, VolumeQuadrature, YawOptions, volume_wrench, yaw_sweep,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -30,6 +33,29 @@ fn bench(c: &mut Criterion) {
             ..YawOptions::default()
         };
         b.iter(|| black_box(yaw_sweep(black_box(&s), &no).unwrap().points.len()))
+    });
+    let currents = yaw_sweep(
+        &s,
+        &YawOptions {
+            volume: None,
+            ..YawOptions::default()
+        },
+    )
+    .unwrap()
+    .points[0]
+        .currents
+        .clone();
+    let pose = CorePose {
+        position: [0.0; 3],
+        angles: [0.0, 0.0, 0.3],
+    };
+    let q = VolumeQuadrature::default();
+    g.bench_function("old_volume_pair_per_angle", |b| {
+        b.iter(|| {
+            let a = volume_wrench(s.array(), s.core(), &pose, black_box(&currents), &q).unwrap();
+            let f = volume_wrench(s.array(), s.core(), &pose, black_box(&currents), &q).unwrap();
+            black_box(a.torque[2] + f.torque[2])
+        })
     });
     g.finish();
 }

@@ -548,9 +548,10 @@ impl Coil {
         else {
             return None;
         };
-        if !(fast_radius(inner_radius) && fast_radius(outer_radius))
-            || !points.iter().flatten().all(|c| c.is_finite())
-        {
+        let usable = fast_radius(inner_radius)
+            && fast_radius(outer_radius)
+            && points.iter().flatten().all(|c| c.is_finite());
+        if !usable {
             return None;
         }
         let (mut nr, mut nz) = (1, 1);

@@ -208,9 +208,9 @@ fn classify_by(
     }
     let mut sum = vec![Complex64::new(0.0, 0.0); n];
     let mut count = vec![0usize; n];
-    for i in 0..n {
+    for (i, &v) in values.iter().enumerate() {
         let r = root(&mut parent, i);
-        sum[r] += values[i];
+        sum[r] += v;
         count[r] += 1;
     }
     (0..n)

@@ -255,13 +255,16 @@ fn read_lti_info(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<(ModelInfo
     }
 }
 
+/// A string value with its source span.
+type Spanned = (String, Range<usize>);
+
 /// `[model]` with the valid keys `keys`: the metadata, and the `role` string with
 /// its span when given (and allowed).
 fn read_info_keys(
     cx: &mut Context<'_>,
     top: &Table<'_, '_>,
     keys: &[&str],
-) -> Option<(ModelInfo, Option<(String, Range<usize>)>)> {
+) -> Option<(ModelInfo, Option<Spanned>)> {
     let Some(node) = top.get("model") else {
         return Some((ModelInfo::default(), None));
     };

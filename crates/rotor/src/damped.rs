@@ -448,7 +448,8 @@ fn whirl_basis(u: &DampedMode, v: &DampedMode) -> Option<[Vec<Complex64>; 2]> {
     //                  + (P00 P11 - |P01|^2) = 0, with real coefficients.
     let (q00, q11, p00, p11) = (q[0][0].re, q[1][1].re, p[0][0].re, p[1][1].re);
     let a2 = q00 * q11 - q[0][1].norm_sqr();
-    if !(a2 > 1e-6 * q00 * q11) {
+    // (NaN falls through as "parallel")
+    if a2.is_nan() || a2 <= 1e-6 * q00 * q11 {
         return None;
     }
     let a1 = -(p00 * q11 + p11 * q00 - 2.0 * (p[0][1] * q[0][1].conj()).re);
