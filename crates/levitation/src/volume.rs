@@ -162,6 +162,15 @@ pub(crate) fn charge_nodes(
             valid: "the axis and the azimuth need at least one node each",
         });
     }
+    let total = nodes.axial.saturating_mul(nodes.azimuthal);
+    if total > crate::exact_model::MAX_VOLUME_NODES {
+        return Err(LevitationError::InvalidParameter {
+            owner: "surface-charge quadrature".into(),
+            parameter: "nodes",
+            value: total as f64,
+            valid: "axial x azimuthal nodes must not exceed MAX_VOLUME_NODES",
+        });
+    }
     let (a, l, mag) = (core.radius(), core.length(), core.magnetization());
     let (xa, wa) = gauss_legendre(nodes.axial);
     let dphi = core::f64::consts::TAU / nodes.azimuthal as f64;

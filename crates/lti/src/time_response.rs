@@ -226,15 +226,32 @@ impl Grid {
                 });
             }
         }
+        // The stored outputs (and states) of every sample, checked before anything
+        // is allocated: a duration of 1e308 s must not ask for 1e308 samples.
+        let check = |samples: f64| -> Result<()> {
+            let per =
+                sys.outputs() + sys.inputs() + if options.keep_states { sys.states() } else { 0 };
+            let bytes = samples * (per.max(1) * std::mem::size_of::<f64>()) as f64;
+            crate::memory::check_memory(
+                format!("a time response of {samples:e} samples"),
+                if bytes.is_finite() && bytes < u64::MAX as f64 {
+                    bytes as u64
+                } else {
+                    u64::MAX
+                },
+            )
+        };
         match sys.timebase() {
             Timebase::Discrete { sample_time } => {
                 // The grid is the system's own; the duration only sets how many samples.
-                let samples = options
-                    .samples
-                    .unwrap_or((duration / sample_time).floor() as usize + 1);
+                let wanted = match options.samples {
+                    Some(s) => s as f64,
+                    None => (duration / sample_time).floor() + 1.0,
+                };
+                check(wanted)?;
                 Ok(Self {
                     ts: sample_time,
-                    samples: samples.max(2),
+                    samples: (wanted as usize).max(2),
                 })
             }
             Timebase::Continuous => {
@@ -255,6 +272,7 @@ impl Grid {
                         (wanted as usize).clamp(DEFAULT_SAMPLES, MAX_AUTO_SAMPLES)
                     }
                 };
+                check(samples as f64)?;
                 Ok(Self {
                     ts: duration / (samples - 1) as f64,
                     samples,

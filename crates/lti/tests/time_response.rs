@@ -282,3 +282,26 @@ fn long_mimo_simulation_matches_a_plain_recursion() {
             .all(|row| row.iter().all(|v| v.is_finite()))
     );
 }
+
+/// Issue 11, item 1: a discrete response over 1e308 s (1e311 samples) is refused
+/// with the memory estimate before anything is allocated.
+#[test]
+fn issue_11_unbounded_sample_counts_are_refused() {
+    let g = ambkit_lti::TransferFunction::with_timebase(
+        vec![1.0],
+        vec![1.0, -0.5],
+        ambkit_lti::Timebase::Discrete { sample_time: 1e-3 },
+    )
+    .unwrap();
+    let sys = g.to_state_space().unwrap();
+    let options = ambkit_lti::time_response::ResponseOptions {
+        duration: Some(1e308),
+        samples: None,
+        keep_states: false,
+    };
+    let err = ambkit_lti::time_response::step(&sys, 0, &options).unwrap_err();
+    assert!(
+        matches!(err, ambkit_lti::LtiError::TooLarge { .. }),
+        "{err}"
+    );
+}

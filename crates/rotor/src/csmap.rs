@@ -20,6 +20,10 @@ use crate::error::{Result, RotorError};
 use crate::modal::{Plane, generalized_symmetric};
 use crate::rotor::Rotor;
 
+/// The most points of a logarithmic sweep (critical speed map, bandwidth
+/// sweep): each is an eigenvalue problem, and the results are kept per point.
+pub const MAX_SWEEP_POINTS: usize = 1_000_000;
+
 /// Options of [`critical_speed_map`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CriticalSpeedMapOptions {
@@ -104,11 +108,11 @@ pub(crate) fn check_log_sweep(
             valid: format!("finite and > {} = {lo} {unit}", names[0]),
         });
     }
-    if points < 2 {
+    if !(2..=MAX_SWEEP_POINTS).contains(&points) {
         return Err(RotorError::InvalidOption {
             option: "points",
             value: points as f64,
-            valid: ">= 2".into(),
+            valid: format!(">= 2 and <= {MAX_SWEEP_POINTS}"),
         });
     }
     if modes == 0 {

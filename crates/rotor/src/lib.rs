@@ -69,7 +69,7 @@ pub use compliance::{
 };
 pub use components::{Actuator, Dynamics, Sensor};
 pub use controller::{AxisController, ControlLaw, DigitalController};
-pub use csmap::{CriticalSpeedMap, CriticalSpeedMapOptions, critical_speed_map};
+pub use csmap::{CriticalSpeedMap, CriticalSpeedMapOptions, MAX_SWEEP_POINTS, critical_speed_map};
 pub use damped::{
     DampedMode, DampedModeOptions, DampedModes, EigenMethod, Whirl, damped_modes, damped_modes_of,
     state_matrix,
