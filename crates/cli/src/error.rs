@@ -69,6 +69,8 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Model(_) | CliError::Argument { .. } => 2,
+            // A problem too large to allocate is bad input, not a failed analysis.
+            CliError::Analysis(ambkit_lti::LtiError::TooLarge { .. }) => 2,
             CliError::Analysis(_) | CliError::Render(_) | CliError::Write { .. } => 1,
             CliError::Magnetics(e) => match e {
                 ambkit_magnetics::MagneticsError::Singular(_)
@@ -76,6 +78,10 @@ impl CliError {
                 _ => 2,
             },
             CliError::Levitation(e) => match e {
+                ambkit_levitation::LevitationError::Linear {
+                    source: ambkit_lti::LtiError::TooLarge { .. },
+                    ..
+                } => 2,
                 ambkit_levitation::LevitationError::Linear { .. }
                 | ambkit_levitation::LevitationError::Numerical { .. } => 1,
                 _ => 2,
@@ -83,8 +89,9 @@ impl CliError {
             CliError::Rotor(e) => match e {
                 ambkit_rotor::RotorError::MassNotPositiveDefinite { .. }
                 | ambkit_rotor::RotorError::Singular { .. }
-                | ambkit_rotor::RotorError::NoConvergence { .. }
-                | ambkit_rotor::RotorError::Lti(_) => 1,
+                | ambkit_rotor::RotorError::NoConvergence { .. } => 1,
+                ambkit_rotor::RotorError::Lti(ambkit_lti::LtiError::TooLarge { .. }) => 2,
+                ambkit_rotor::RotorError::Lti(_) => 1,
                 _ => 2,
             },
             CliError::Design(e) => match e {

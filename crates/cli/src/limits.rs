@@ -258,7 +258,7 @@ pub fn describe_bytes(bytes: f64) -> String {
     } else if bytes.is_finite() {
         format!("about {} bytes", describe_count(bytes))
     } else {
-        "unboundedly much".into()
+        "an unbounded amount".into()
     }
 }
 

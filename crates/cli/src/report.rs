@@ -13,7 +13,7 @@ use ambkit_lti::freqresp::{FrequencyOptions, frequency_response, system_frequenc
 use ambkit_lti::margins::margins;
 use ambkit_lti::time_response::{ResponseOptions, step};
 use ambkit_lti::{StateSpace, Timebase};
-use ambkit_model::{LtiModel, LtiSystem, parse_lti_model};
+use ambkit_model::{LtiModel, LtiSystem, ModelRole, parse_lti_model};
 use ambkit_report::lti as render;
 use ambkit_report::{HtmlReport, Section};
 
@@ -183,14 +183,20 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
         section = section.paragraph(d.clone());
     }
     let values = eigenvalues(sys.a())?;
-    let table = EigenTable::from_eigenvalues(&values)?;
+    let table = if matches!(sys.timebase(), Timebase::Discrete { .. }) {
+        EigenTable::discrete(sys.a(), &values)?
+    } else {
+        EigenTable::from_matrix_eigenvalues(sys.a(), &values)?
+    };
     let mut eig = Section::new("Eigenvalues (EIGS form, spec Table 8.3)");
     for t in render::eigen_tables(&table)? {
         if !t.rows().is_empty() {
             eig = eig.table(t);
         }
     }
-    eig = eig.paragraph(if table.stable { "Stable." } else { "Unstable." });
+    eig = eig.paragraph(super::rotor::capitalized(&render::stability_verdict(
+        &table,
+    )));
     if !values.is_empty() {
         eig = eig.figure(
             render::pole_map_svg(&format!("Eigenvalues: {name}"), &values)?,
@@ -217,12 +223,22 @@ fn model_section(model: &LtiModel) -> Result<Section, CliError> {
                 .preformatted(render::difference_equation_text(&raw, &rec)?),
         );
     }
-    if sys.is_siso() {
-        let m = margins(&sys)?;
-        section = section.subsection(
-            Section::new("Stability margins (model taken as the loop L, negative feedback)")
-                .preformatted(render::margins_text(&m)?),
-        );
+    // Margins are distances of a loop transfer L from -1; for a plant or a
+    // controller they mean nothing, so only a model declared a loop gets them.
+    match (sys.is_siso(), model.role) {
+        (true, ModelRole::Loop) => {
+            let m = margins(&sys)?;
+            section = section.subsection(
+                Section::new("Stability margins (the loop L, negative feedback)")
+                    .preformatted(render::margins_text(&m)?),
+            );
+        }
+        (true, ModelRole::System) => {
+            section = section.subsection(Section::new("Stability margins").paragraph(
+                "Not computed: the model is not declared a loop transfer (margins of a plant or a controller alone are meaningless). Declare an open loop L = plant x controller with `role = \"loop\"` in its [model] table.",
+            ));
+        }
+        (false, _) => {}
     }
     Ok(section)
 }

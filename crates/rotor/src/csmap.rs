@@ -20,6 +20,10 @@ use crate::error::{Result, RotorError};
 use crate::modal::{Plane, generalized_symmetric};
 use crate::rotor::Rotor;
 
+/// The most points of a logarithmic sweep (critical speed map, bandwidth
+/// sweep): each is an eigenvalue problem, and the results are kept per point.
+pub const MAX_SWEEP_POINTS: usize = 1_000_000;
+
 /// Options of [`critical_speed_map`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CriticalSpeedMapOptions {
@@ -104,11 +108,11 @@ pub(crate) fn check_log_sweep(
             valid: format!("finite and > {} = {lo} {unit}", names[0]),
         });
     }
-    if points < 2 {
+    if !(2..=MAX_SWEEP_POINTS).contains(&points) {
         return Err(RotorError::InvalidOption {
             option: "points",
             value: points as f64,
-            valid: ">= 2".into(),
+            valid: format!(">= 2 and <= {MAX_SWEEP_POINTS}"),
         });
     }
     if modes == 0 {
@@ -173,8 +177,16 @@ pub fn critical_speed_map(
         .filter(|&d| d % DOFS_PER_NODE == t || d % DOFS_PER_NODE == r)
         .collect();
     let n = dofs.len();
-    let m_full = rotor.mass();
-    let k_full = rotor.shaft_stiffness();
+    // Two global matrices; M, K0 and, per rayon thread, K and the eigenproblem's five.
+    let threads = rayon::current_num_threads() as u64;
+    rotor.check_dense(
+        "the critical speed map",
+        rotor.ndof(),
+        2,
+        ambkit_lti::memory::dense_bytes(n, n).saturating_mul(2 + 6 * threads),
+    )?;
+    let m_full = rotor.mass()?;
+    let k_full = rotor.shaft_stiffness()?;
     let m = Mat::from_fn(n, n, |i, j| m_full[(dofs[i], dofs[j])]);
     let k0 = Mat::from_fn(n, n, |i, j| {
         0.5 * (k_full[(dofs[i], dofs[j])] + k_full[(dofs[j], dofs[i])])

@@ -69,7 +69,7 @@ pub use compliance::{
 };
 pub use components::{Actuator, Dynamics, Sensor};
 pub use controller::{AxisController, ControlLaw, DigitalController};
-pub use csmap::{CriticalSpeedMap, CriticalSpeedMapOptions, critical_speed_map};
+pub use csmap::{CriticalSpeedMap, CriticalSpeedMapOptions, MAX_SWEEP_POINTS, critical_speed_map};
 pub use damped::{
     DampedMode, DampedModeOptions, DampedModes, EigenMethod, Whirl, damped_modes, damped_modes_of,
     state_matrix,
@@ -82,7 +82,10 @@ pub use equivalent::{
 pub use error::{Result, RotorError};
 pub use lumped::{Constraint, DiskElement, PointMass, Support};
 pub use material::Material;
-pub use modal::{PlanarModeOptions, PlanarModes, Plane, planar_modes};
+pub use modal::{
+    PlanarModeOptions, PlanarModes, Plane, RIGID_TOLERANCE, planar_dofs, planar_modes,
+    retained_modes,
+};
 pub use num_complex::Complex64;
 pub use reduction::{ModalReductionOptions, ReducedRotor, modal_reduction, receptance};
 pub use rotor::{Rotor, RotorBuilder, RotorMatrices};

@@ -30,7 +30,7 @@ fn violations(sensor: f64, damping: f64) -> Vec<usize> {
     )
     .unwrap();
     for r in &t.rows {
-        println!("{:?} {:10.2} Hz {:8.3} %", r.kind, r.hz, r.damping_percent);
+        println!("{:?} {:10.2} Hz {:?} %", r.kind, r.hz, r.damping_percent);
     }
     t.violations.iter().map(|v| v.mode).collect()
 }
@@ -648,7 +648,7 @@ fn equivalent_bearing_reproduces_closed_loop_eigenvalue_at_whirl_equal_spin() {
     };
     let nearest_closed_loop = |speed: f64, target: ambkit_rotor::Complex64| {
         let cl = assemble(
-            &StructuralModel::full(&bare, speed),
+            &StructuralModel::full(&bare, speed).unwrap(),
             &sensors,
             &actuators,
             &controllers,
@@ -772,11 +772,8 @@ fn spec_8_15_1_table_8_1_book_beam_poles_and_zeros_pinned() {
     for (r, (kind, hz, zeta)) in rest.iter().zip(want) {
         assert_eq!(r.kind, kind, "{r:?}");
         assert!((r.hz - hz).abs() <= 1e-6 * hz, "{} Hz vs {hz}", r.hz);
-        assert!(
-            (r.damping_percent - zeta).abs() <= 1e-5,
-            "{} % vs {zeta}",
-            r.damping_percent
-        );
+        let damping = r.damping_percent.expect("a pole or zero off the origin");
+        assert!((damping - zeta).abs() <= 1e-5, "{damping} % vs {zeta}");
     }
     let v: Vec<(usize, f64)> = t.violations.iter().map(|v| (v.mode, v.hz)).collect();
     assert_eq!(v.len(), 2);

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use ambkit_model::units::{Dimension, parse_quantity};
 use ambkit_model::{RotorModel, load_rotor_model};
+use ambkit_rotor::Plane;
 use clap::{Args, Subcommand};
 
 use crate::args::CommonArgs;
@@ -213,6 +214,15 @@ pub fn stations(model: &RotorModel) -> Vec<ambkit_report::rotor::Station> {
     out
 }
 
+/// `text` with its first letter upper-case.
+pub fn capitalized(text: &str) -> String {
+    let mut c = text.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect::<String>() + ".",
+        None => String::new(),
+    }
+}
+
 /// A number with 6 significant digits.
 pub fn fmt(v: f64) -> String {
     ambkit_report::NumberFormat::significant(6).format(v)
@@ -223,11 +233,30 @@ pub fn summary(model: &RotorModel) -> String {
     let r = &model.rotor;
     let length = r.node_positions().last().copied().unwrap_or(0.0);
     let plant = match model.modes {
-        Some(m) => format!(
-            "plant truncated to {} per plane with {} % modal damping",
-            ambkit_report::count(m, "mode"),
-            fmt(100.0 * model.modal_damping)
-        ),
+        Some(m) => {
+            let kept = [Plane::Xz, Plane::Yz].map(|p| ambkit_rotor::retained_modes(r, p, m));
+            let per_plane = if kept[0] == kept[1] {
+                format!("{} per plane", ambkit_report::count(kept[0], "mode"))
+            } else {
+                format!("{} (x-z) and {} (y-z) modes", kept[0], kept[1])
+            };
+            let capped = if kept.iter().any(|&k| k < m) {
+                format!(
+                    " (system.modes = {m} capped at the {} the rotor has)",
+                    if kept[0] == kept[1] {
+                        format!("{} per plane", kept[0])
+                    } else {
+                        format!("{} and {}", kept[0], kept[1])
+                    }
+                )
+            } else {
+                String::new()
+            };
+            format!(
+                "plant truncated to {per_plane}{capped} with {} % modal damping",
+                fmt(100.0 * model.modal_damping)
+            )
+        }
         None => "full finite-element plant".to_string(),
     };
     use ambkit_report::count;
@@ -300,11 +329,7 @@ pub fn report_section(model: &RotorModel) -> Result<ambkit_report::Section, CliE
             eig = eig.table(t);
         }
     }
-    eig = eig.paragraph(if table.stable {
-        "Stable: every closed-loop eigenvalue has a negative real part."
-    } else {
-        "Unstable: at least one closed-loop eigenvalue has a non-negative real part."
-    });
+    eig = eig.paragraph(capitalized(&ambkit_report::lti::stability_verdict(&table)));
     section = section.subsection(eig);
     if let Some(c) = model.controllers.iter().find(|c| c.output.ends_with(".x")) {
         let (t, input, output) = crate::system::poles_zeros::table(model, &c.output, &c.input)?;
