@@ -447,7 +447,10 @@ pub fn check(
         .filter(|p| !allowed(p))
         .map(|p| p.display().to_string())
         .collect();
-    if !stray.is_empty() {
+    // A child killed by the harness or by a signal cannot remove its temporary
+    // files; the kill is the failure reported.
+    let killed = matches!(out.status, Status::TimedOut | Status::Signaled(_));
+    if !stray.is_empty() && !killed {
         push(
             "stray-file",
             format!("stray-file: {command}"),
