@@ -321,3 +321,78 @@ fn report_has_an_actuator_section() {
     let html = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
     assert!(html.contains("K_x = -df/dx") && html.contains("<svg"));
 }
+
+/// Issue 12: a thrust actuator has no radial load capacity: a clear error (exit 2),
+/// no panic, no capacity of zero.
+#[test]
+fn capacity_of_a_thrust_actuator_is_a_clear_error() {
+    let out = ambkit(&["actuator", "capacity", &example("thrust.toml")]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = flat(&String::from_utf8_lossy(&out.stderr));
+    assert!(
+        err.contains("no force in Fx or Fy") && err.contains("thrust actuator"),
+        "{err}"
+    );
+}
+
+/// Issue 12: a saturation density whose pole forces overflow is refused at once, with
+/// the value in exponent form and the valid range.
+#[test]
+fn capacity_with_an_overflowing_saturation_is_refused() {
+    let out = ambkit(&[
+        "actuator",
+        "capacity",
+        &example("eight_pole.toml"),
+        "--saturation",
+        "1e155 T",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = flat(&String::from_utf8_lossy(&out.stderr));
+    assert!(
+        err.contains("saturation = 1e155") && err.contains("below about 1e150 T"),
+        "{err}"
+    );
+}
+
+/// Issue 12 items 1, 2 through the CLI: `capacity table` is proven in every cell and
+/// gives the closed forms (5 poles: `α = 5/8`, on a pole; 12-leg horseshoe: the support
+/// at `3π/n`, 1.6730326; 12 independent: `½ (1 + 2 cos 30° + 2 cos 60°)` on a pole, the
+/// text's 0.364).
+#[test]
+fn capacity_table_cells_are_proven_and_match_closed_forms() {
+    let v = json(&[
+        "capacity",
+        "table",
+        "--legs",
+        "5,12",
+        "--iron-ratio",
+        "0.75",
+        "--coils",
+        "independent,horseshoe",
+        "--json",
+    ]);
+    let rows = v["rows"].as_array().unwrap();
+    let cell = |legs: u64, coils: &str| {
+        rows.iter()
+            .find(|r| r["legs"].as_u64() == Some(legs) && r["coils"] == coils)
+            .unwrap()
+    };
+    assert!(rows.iter().all(|r| r["proven"] == true), "{v}");
+    assert!(close(num(&cell(5, "independent")["alpha"]), 0.625, 1e-9));
+    let c = |deg: f64| deg.to_radians().cos();
+    assert!(close(
+        num(&cell(12, "independent")["alpha"]),
+        0.5 * (1.0 + 2.0 * c(30.0) + 2.0 * c(60.0)),
+        1e-9
+    ));
+    assert!(close(
+        num(&cell(12, "independent")["specific_capacity"]),
+        0.364,
+        2e-3
+    ));
+    assert!(close(
+        num(&cell(12, "horseshoe")["alpha"]),
+        1.673032607,
+        1e-8
+    ));
+}

@@ -228,3 +228,75 @@ fn validation_md_exact_lgmss_paragraph_matches_the_command() {
     agrees("paper oscillatory 1", t.next("(paper +-"), pi[1]);
     agrees("paper oscillatory 2", t.next(", +-"), pi[0]);
 }
+
+/// The Table 2.3 values of the load-capacity section, against `capacity table`.
+#[test]
+fn validation_doc_table_2_3_values_are_what_capacity_table_prints() {
+    let doc = document();
+    let text = passage(&doc, "ambkit's certified values", "## Bearing design");
+    let (independent, horseshoe) = text
+        .split_once("horseshoe pairs:")
+        .expect("the horseshoe cells");
+    let independent = independent
+        .split_once("independent coils:")
+        .expect("the independent cells")
+        .1;
+    // "n: a/b" cells, n a leg count or ∞.
+    let cells = |part: &str| -> Vec<(Option<u64>, f64, f64)> {
+        part.split(',')
+            .filter_map(|cell| {
+                let (legs, values) = cell.split_once(':')?;
+                let (a, b) = values.trim().trim_end_matches(['.', ';']).split_once('/')?;
+                let legs = legs.trim();
+                Some((
+                    if legs == "∞" {
+                        None
+                    } else {
+                        Some(legs.parse().ok()?)
+                    },
+                    a.trim().parse().ok()?,
+                    b.trim().parse().ok()?,
+                ))
+            })
+            .collect()
+    };
+    let v = json(&[
+        "capacity",
+        "table",
+        "--legs",
+        "3,4,5,6,7,8,9,10,12,14,16,18,20",
+        "--iron-ratio",
+        "0.5,0.75",
+        "--coils",
+        "independent,horseshoe",
+        "--json",
+    ]);
+    let rows = v["rows"].as_array().unwrap();
+    let mut checked = 0;
+    for (coils, part) in [("independent", independent), ("horseshoe", horseshoe)] {
+        for (legs, half, three_quarters) in cells(part) {
+            for (ratio, printed) in [(0.5, half), (0.75, three_quarters)] {
+                let row = rows
+                    .iter()
+                    .find(|r| {
+                        r["legs"].as_u64() == legs
+                            && r["coils"] == coils
+                            && r["iron_ratio"].as_f64() == Some(ratio)
+                    })
+                    .unwrap_or_else(|| panic!("no row {legs:?} {coils} {ratio}"));
+                assert_eq!(row["proven"], true, "{row}");
+                let fc = row["specific_capacity"].as_f64().unwrap();
+                assert!(
+                    (fc - printed).abs() <= 0.0005 + 1e-12,
+                    "{legs:?} {coils} {ratio}: document {printed}, ambkit {fc}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(
+        checked,
+        2 * (14 + 8),
+        "every cell of the paragraph is checked"
+    );
+}

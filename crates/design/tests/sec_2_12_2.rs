@@ -221,3 +221,44 @@ fn sec_2_12_2_horseshoe_twelve_and_twenty_legs_at_three_pi_over_n() {
     assert!(close(f12.alpha, 1.673032607, 1e-8));
     assert!(close(1.866025404 / f12.alpha, 1.1154, 1e-4));
 }
+
+/// Erratum 39: the Table 2.3 cells the print is reported to get wrong (independent coils,
+/// 3, 4, 5, 10 and 16 legs; the printed digits are held out in our copy), each computed
+/// twice: by the certified general solver (`capacity_factor`) and by its closed form,
+/// `f_c = α sin(π f_i / n)` with
+/// - `α(3) = 3/8`: poles at 0 and ±120°, worst on a pole: `b = (1, −½, −½)` conserves flux
+///   and pulls `1 + 2·¼·cos 120° = 3/4` of `A B²/(2μ0)`, i.e. `3/8` of `A B²/μ0`;
+/// - `α(5) = 5/8` on a pole (the pattern `b = (1, −0.809, 0.309, 0.309, −0.809)`);
+/// - `α(4m) = ½ Σ_{|θ_k| < 90°} cos θ_k` (4 legs: ½; 16 legs: 2.5136697);
+/// - `α(10) = cos 18° + cos 54°` between poles (1.5388418).
+#[test]
+fn errata_39_table_2_3_cells_closed_forms() {
+    let cos = |deg: f64| deg.to_radians().cos();
+    let four_m = |n: usize| {
+        0.5 * (0..n)
+            .map(|k| 360.0 * k as f64 / n as f64)
+            .map(|t| if t > 180.0 { t - 360.0 } else { t })
+            .filter(|t| t.abs() < 90.0 - 1e-9)
+            .map(cos)
+            .sum::<f64>()
+    };
+    let cases = [
+        (3usize, 3.0 / 8.0),
+        (4, four_m(4)),
+        (5, 5.0 / 8.0),
+        (10, cos(18.0) + cos(54.0)),
+        (16, four_m(16)),
+    ];
+    assert!(close(four_m(4), 0.5, 1e-15));
+    assert!(close(four_m(16), 2.513669746, 1e-9));
+    for (n, alpha) in cases {
+        let f = capacity_factor(n, CoilArrangement::Independent).unwrap();
+        assert!(f.proven, "{n}");
+        assert!(close(f.alpha, alpha, 1e-9), "{n}: {} vs {alpha}", f.alpha);
+        for fi in [0.5, 0.75] {
+            let fc = specific_capacity(n, fi, CoilArrangement::Independent).unwrap();
+            let want = alpha * (std::f64::consts::PI * fi / n as f64).sin();
+            assert!(close(fc, want, 1e-9), "{n} {fi}: {fc} vs {want}");
+        }
+    }
+}

@@ -1,11 +1,14 @@
 //! Polar load capacity (spec 2.12): 360 directions of a 16-pole stator with its
 //! current selection law (bias fixed: two free flux directions, pruned face
-//! enumeration), 360 directions of the 12- and 16-pole limiting capacity (separable
-//! dual), and 36 directions of the eight-pole limiting capacity (separable dual; the
-//! exhaustive enumeration of its 6305 faces is the reference, `CapacityMethod::Enumeration`).
+//! enumeration), 360 directions of the limiting capacity of symmetric stators with
+//! free coils (where the separable dual is tight, 4m poles, and where branch and bound
+//! must close the gap, 5, 9, 10, 14, 18 and 20 poles) and with horseshoe-paired coils
+//! (12 and 20 legs), and 36 directions of the eight-pole limiting capacity (the
+//! exhaustive enumeration of its 6305 faces is the reference,
+//! `CapacityMethod::Enumeration`). Every run is certified (`unproven == 0`).
 #![allow(missing_docs, clippy::unwrap_used, reason = "benchmark")]
 
-use ambkit_magnetics::capacity::{CapacityMode, CapacityOptions, CapacityProblem};
+use ambkit_magnetics::capacity::{CapacityMode, CapacityOptions, CapacityProblem, horseshoe_pairs};
 use ambkit_magnetics::{AirGap, CurrentSelection, MagneticNetwork};
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -53,15 +56,35 @@ fn bench(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    let (net12, _) = stator(12);
-    g.bench_function("polar_360_12_pole_limiting", |b| {
-        b.iter(|| {
-            CapacityProblem::new(&net12, None, &lim)
-                .unwrap()
-                .polar(360)
-                .unwrap()
-        })
-    });
+    for n in [5usize, 9, 10, 12, 14, 18, 20] {
+        let (net, _) = stator(n);
+        let certified = CapacityProblem::new(&net, None, &lim)
+            .unwrap()
+            .polar(360)
+            .unwrap();
+        assert_eq!(certified.unproven, 0, "{n} poles");
+        g.bench_function(format!("polar_360_{n}_pole_limiting"), |b| {
+            b.iter(|| {
+                CapacityProblem::new(&net, None, &lim)
+                    .unwrap()
+                    .polar(360)
+                    .unwrap()
+            })
+        });
+    }
+    for n in [12usize, 20] {
+        let (net, _) = stator(n);
+        let mut hs = lim.clone();
+        hs.coil_coupling = Some(horseshoe_pairs(n).unwrap());
+        g.bench_function(format!("polar_360_{n}_leg_horseshoe"), |b| {
+            b.iter(|| {
+                CapacityProblem::new(&net, None, &hs)
+                    .unwrap()
+                    .polar(360)
+                    .unwrap()
+            })
+        });
+    }
     let (net8, _) = stator(8);
     g.bench_function("polar_36_8_pole_limiting", |b| {
         b.iter(|| {

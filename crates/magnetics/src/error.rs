@@ -7,7 +7,7 @@
 #[non_exhaustive]
 pub enum MagneticsError {
     /// A geometric or material parameter is out of its valid range.
-    #[error("{element}: {quantity} = {value} is invalid; {valid}")]
+    #[error("{element}: {quantity} = {} is invalid; {valid}", readable(*value))]
     InvalidParameter {
         /// The element (`"branch gap3"`, `"material M270"`).
         element: String,
@@ -80,3 +80,14 @@ pub enum MagneticsError {
 
 /// Shorthand for results of this crate.
 pub type Result<T, E = MagneticsError> = std::result::Result<T, E>;
+
+/// A value for a message: plain in the usual range, otherwise in exponent form (never
+/// three hundred digits).
+fn readable(value: f64) -> String {
+    let a = value.abs();
+    if value == 0.0 || !value.is_finite() || (1e-4..1e9).contains(&a) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}

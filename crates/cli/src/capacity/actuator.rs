@@ -35,6 +35,10 @@ struct CapacityOut {
     unit_force_N: Option<f64>,
     max_gap_N: f64,
     method: String,
+    /// Order of the network's symmetry group (1: none).
+    symmetry_order: usize,
+    /// Directions solved; the others are symmetry images of solved ones.
+    solved_directions: usize,
     branches: Vec<String>,
     polar: Vec<DirectionOut>,
 }
@@ -79,6 +83,12 @@ fn method_summary(polar: &ambkit_magnetics::capacity::PolarCapacity) -> String {
         parts.push(format!(
             "NOT PROVEN OPTIMAL in {} directions: best flux pattern found, the dual bound is up to {gap:.4} N higher (largest gap)",
             polar.unproven
+        ));
+    }
+    if polar.symmetry_order > 1 {
+        parts.push(format!(
+            "{} of {total} directions solved, the others mapped by the network's symmetry group of order {}",
+            polar.solved, polar.symmetry_order
         ));
     }
     parts.join("; ")
@@ -217,6 +227,8 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
             unit_force_N: polar.unit_force,
             max_gap_N: polar.max_gap,
             method,
+            symmetry_order: polar.symmetry_order,
+            solved_directions: polar.solved,
             branches: polar.branch_names.clone(),
             polar: polar
                 .directions
@@ -246,7 +258,8 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
          minimum {} N at {} deg{}\nmethod: {method}\n\n",
         polar.directions.len(),
         f.format(polar.min_capacity),
-        f.format(polar.worst_direction.to_degrees()),
+        // To the printed 1e-4 deg, in [0, 360): a minimum found at -1e-8 rad is 0 deg.
+        f.format(((polar.worst_direction.to_degrees() * 1e4).round() / 1e4).rem_euclid(360.0)),
         polar
             .alpha
             .map(|a| format!(" (alpha = {} A_g B_sat^2/mu0)", f.format(a)))
@@ -261,12 +274,18 @@ pub fn run(args: &ActuatorCapacityArgs) -> Result<(), CliError> {
     .title("Polar capacity (flux patterns: --json)")
     .number_format(ambkit_report::NumberFormat::significant(6));
     let step = (polar.directions.len() / 24).max(1);
+    // Gaps below round-off of the largest capacity print as 0 (the JSON keeps them).
+    let scale = ambkit_report::number::scale_of(polar.directions.iter().map(|d| d.capacity));
     for d in polar.directions.iter().step_by(step) {
         table.push_row([
             ambkit_report::Cell::from(d.direction.to_degrees()),
             ambkit_report::Cell::from(d.capacity),
             ambkit_report::Cell::from(d.bound),
-            ambkit_report::Cell::from(d.gap),
+            ambkit_report::Cell::from(ambkit_report::number::round_off(
+                d.gap,
+                scale,
+                ambkit_report::number::ROUND_OFF,
+            )),
         ])?;
     }
     text.push_str(&table.to_text());

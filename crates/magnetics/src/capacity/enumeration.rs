@@ -314,8 +314,7 @@ impl CapacityProblem {
                     roots.push(0.0);
                 }
             } else {
-                let disc = b * b - 4.0 * a * g0;
-                if disc >= 0.0 {
+                if let Some(disc) = discriminant(a, b, g0) {
                     roots.push((-b + disc.sqrt()) / (2.0 * a));
                     roots.push((-b - disc.sqrt()) / (2.0 * a));
                 }
@@ -462,8 +461,7 @@ impl CapacityProblem {
                         roots.push(-g0 / bq);
                     }
                 } else {
-                    let disc = bq * bq - 4.0 * a * g0;
-                    if disc >= 0.0 {
+                    if let Some(disc) = discriminant(a, bq, g0) {
                         roots.push((-bq + disc.sqrt()) / (2.0 * a));
                         roots.push((-bq - disc.sqrt()) / (2.0 * a));
                     }
@@ -747,4 +745,20 @@ fn pencil_eigenvalues(face: &Face, u: [f64; 2], p: [f64; 2]) -> Vec<(f64, f64)> 
         })
         .filter(|(re, im)| re.is_finite() && im.is_finite())
         .collect()
+}
+
+/// The discriminant `b² − 4ac` of `a x² + b x + c`, or `None` when there is no real
+/// root. A tangent (double root) computes as a tiny negative number about as often as a
+/// tiny positive one: within round-off of its terms it counts as zero (every root is
+/// checked against the constraint afterwards).
+fn discriminant(a: f64, b: f64, c: f64) -> Option<f64> {
+    let disc = b * b - 4.0 * a * c;
+    let size = b * b + (4.0 * a * c).abs();
+    if disc >= 0.0 {
+        Some(disc)
+    } else if disc >= -1e-12 * size {
+        Some(0.0)
+    } else {
+        None
+    }
 }

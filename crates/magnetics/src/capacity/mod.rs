@@ -75,6 +75,7 @@ mod enumeration;
 mod linalg;
 mod recovery;
 mod relaxation;
+mod symmetry;
 mod worst;
 
 use std::sync::OnceLock;
@@ -241,7 +242,7 @@ pub struct PolarCapacity {
     /// ([`CapacityProblem::refine_worst`]); [`CapacityProblem::summarize`] reports the
     /// grid's.
     pub min_capacity: f64,
-    /// Direction of the minimum, rad.
+    /// Direction of the minimum, rad, in `[0, 2π)`.
     pub worst_direction: f64,
     /// The certified result in the worst direction.
     pub worst: Option<DirectionCapacity>,
@@ -258,6 +259,12 @@ pub struct PolarCapacity {
     pub max_nodes: usize,
     /// Number of directions whose certificate is [`Certificate::Unproven`].
     pub unproven: usize,
+    /// Order of the symmetry group found in the problem (1: none): branch permutations
+    /// that map the reachable flux patterns onto themselves and turn the force plane.
+    pub symmetry_order: usize,
+    /// Number of directions solved; the others are images of solved ones under a
+    /// symmetry (same capacity and certificate, permuted pattern).
+    pub solved: usize,
 }
 
 /// A capacity problem prepared for many directions (faces cached).
@@ -282,6 +289,8 @@ pub struct CapacityProblem {
     faces: OnceLock<Vec<Face>>,
     /// The flux blocks of the branch and bound (`None` for the enumeration).
     blocks: Option<blocks::Blocks>,
+    /// The verified symmetries of the problem (identity excluded).
+    symmetries: Vec<symmetry::Symmetry>,
 }
 
 const FEAS_TOL: f64 = 1e-9;
@@ -451,19 +460,16 @@ impl CapacityProblem {
             max_nodes: options.max_nodes.max(1),
             faces: OnceLock::new(),
             blocks: None,
+            symmetries: Vec::new(),
         };
         if problem.force_scale() == 0.0 {
-            return Err(MagneticsError::InvalidParameter {
-                element: "load capacity".into(),
-                quantity: "components",
-                value: 0.0,
-                valid: format!(
-                    "force components the actuator produces: no flux-carrying branch of \
-                     this network pulls in {:?} or {:?} (e.g. a thrust actuator has no \
-                     radial force); choose the components it produces",
-                    options.components[0], options.components[1]
-                ),
-            });
+            return Err(MagneticsError::Topology(format!(
+                "load capacity: the actuator produces no force in {:?} or {:?} (no \
+                 flux-carrying air gap of this network pulls in them; e.g. a thrust \
+                 actuator has no radial force): the polar capacity is that of a radial \
+                 actuator, or of force components it produces",
+                options.components[0], options.components[1]
+            )));
         }
         if !problem.force_scale().is_finite() {
             return Err(invalid(
@@ -489,6 +495,7 @@ impl CapacityProblem {
         } else {
             problem.blocks = Some(blocks::Blocks::new(&problem)?);
         }
+        problem.symmetries = symmetry::symmetries(&problem);
         Ok(problem)
     }
 
@@ -537,6 +544,27 @@ impl CapacityProblem {
         }
     }
 
+    /// The result `d` of one direction carried by the symmetry `s` to its image `theta`.
+    fn image(
+        &self,
+        s: &symmetry::Symmetry,
+        d: &DirectionCapacity,
+        theta: f64,
+    ) -> DirectionCapacity {
+        let mut flux_density = vec![0.0; d.flux_density.len()];
+        for (i, b) in d.flux_density.iter().enumerate() {
+            flux_density[s.perm[i]] = *b;
+        }
+        DirectionCapacity {
+            direction: theta,
+            multiplier: s.orientation() * d.multiplier,
+            nodes: 0,
+            flux_density,
+            force: s.apply(d.force),
+            ..d.clone()
+        }
+    }
+
     /// Number of faces an enumerated direction of this problem visits.
     fn enumerated_faces(&self) -> usize {
         self.faces.get().map_or(0, Vec::len)
@@ -547,22 +575,51 @@ impl CapacityProblem {
         if directions == 0 {
             return Err(invalid("directions", 0.0, "at least 1 direction"));
         }
-        let mut list = Vec::with_capacity(directions);
+        // One direction of each orbit of the problem's symmetries is solved; the others
+        // are its images (same capacity and certificate, permuted pattern).
+        let tau = 2.0 * std::f64::consts::PI;
+        let step = tau / directions as f64;
+        let mut solved: Vec<Option<DirectionCapacity>> = vec![None; directions];
+        let mut count = 0;
         for k in 0..directions {
-            let theta = 2.0 * std::f64::consts::PI * k as f64 / directions as f64;
-            list.push(self.direction(theta)?);
+            let theta = step * k as f64;
+            let image = self.symmetries.iter().find_map(|s| {
+                let pre = s.preimage(theta).rem_euclid(tau);
+                let idx = (pre / step).round() as usize % directions;
+                let off = (pre - step * idx as f64).abs();
+                let off = off.min(tau - off);
+                let found = solved[idx].as_ref().filter(|_| off <= 1e-11)?;
+                Some(self.image(s, found, theta))
+            });
+            solved[k] = Some(match image {
+                Some(d) => d,
+                None => {
+                    count += 1;
+                    self.direction(theta)?
+                }
+            });
         }
+        let list: Vec<DirectionCapacity> = solved.into_iter().flatten().collect();
         let worst = self.refine_worst(&list)?;
         let mut polar = self.summarize(list);
         polar.min_capacity = worst.capacity;
-        polar.worst_direction = worst.direction;
+        // In [0, 2π): the refinement may step past the last grid direction.
+        let tau = 2.0 * std::f64::consts::PI;
+        let wrapped = worst.direction.rem_euclid(tau);
+        polar.worst_direction = if tau - wrapped <= 1e-12 * tau {
+            0.0
+        } else {
+            wrapped
+        };
         polar.alpha = polar.unit_force.map(|f| worst.capacity / f);
         polar.worst = Some(worst);
+        polar.solved = count;
         Ok(polar)
     }
 
     /// Summarizes direction results into a polar curve.
     pub fn summarize(&self, directions: Vec<DirectionCapacity>) -> PolarCapacity {
+        let directions_len = directions.len();
         let (mut min_capacity, mut worst_direction) = (f64::INFINITY, 0.0);
         let mut max_gap: f64 = 0.0;
         for d in &directions {
@@ -607,6 +664,8 @@ impl CapacityProblem {
             unproven,
             faces: self.enumerated_faces(),
             max_nodes,
+            symmetry_order: self.symmetries.len() + 1,
+            solved: directions_len,
         }
     }
 }

@@ -395,6 +395,11 @@ impl Blocks {
             self.feasible_candidate(d, &zeta, lam, mu, perp_tol),
             &mut best,
         );
+        // The pattern of zero controls (feasible when no constant flux leaves the box).
+        keep(
+            self.feasible_candidate(d, &vec![0.0; q], lam, mu, perp_tol),
+            &mut best,
+        );
         // Blocks whose lifted square is off the parabola: flat in the Lagrangian (the
         // relaxation left them anywhere on the chord) or convex between two ends.
         let loose: Vec<usize> = (0..q)

@@ -6,7 +6,8 @@
 //! every evaluation a certified direction; the smallest capacity found is the worst
 //! direction. The capacity is continuous in the direction and unimodal between
 //! neighbouring points of a fine enough grid (a kink at an on-pole or bisector direction
-//! is fine for golden section); refinement stops at [`ANGLE_TOL`].
+//! is fine for golden section); refinement stops at [`ANGLE_TOL`]. Minima that are
+//! images of each other under a symmetry of the problem are refined once.
 
 use std::f64::consts::PI;
 
@@ -85,6 +86,22 @@ impl CapacityProblem {
             })
             .collect();
         candidates.sort_by(|&a, &b| grid[a].capacity.total_cmp(&grid[b].capacity));
+        // A minimum that a symmetry of the problem maps onto one already kept is its
+        // image (the capacity round it is the mirror or the rotation of the other's).
+        let mut kept: Vec<usize> = Vec::new();
+        for i in candidates {
+            let image = kept.iter().any(|&k| {
+                self.symmetries.iter().any(|s| {
+                    let d =
+                        (s.preimage(grid[i].direction) - grid[k].direction).rem_euclid(2.0 * PI);
+                    d.min(2.0 * PI - d) <= 1e-11
+                })
+            });
+            if !image {
+                kept.push(i);
+            }
+        }
+        let mut candidates = kept;
         candidates.truncate(CANDIDATES);
         let mut best = min.clone();
         let g = (5.0_f64.sqrt() - 1.0) / 2.0;
