@@ -321,7 +321,9 @@ pub struct BodeArgs {
     #[arg(long)]
     pub to: Option<String>,
     /// Number of log-spaced frequencies of the base grid; points are added near
-    /// lightly damped resonances so their peaks are resolved.
+    /// lightly damped resonances so their peaks are resolved. The printed result (table
+    /// or --json) is at most 32 MiB, about 400000 frequencies of one channel, unless
+    /// --no-limits.
     #[arg(long, default_value_t = 400)]
     pub points: usize,
     /// Frequency-response method.
@@ -353,7 +355,8 @@ pub struct StepArgs {
     /// Duration (s, or with a unit). Default: from the slowest stable pole.
     #[arg(long)]
     pub duration: Option<String>,
-    /// Number of time samples.
+    /// Number of time samples. The printed result (table or --json) is at most 32 MiB,
+    /// about 600000 samples of one input and output, unless --no-limits.
     #[arg(long, default_value_t = 500)]
     pub points: usize,
     /// Write the step response (SVG) to this file.
@@ -403,7 +406,8 @@ pub enum LgmssCommand {
 pub struct LgmssModelArgs {
     /// LGMSS model file (TOML) with an `[lgmss]` table.
     pub file: PathBuf,
-    /// Yaw angle of the linearization: degrees, or with a unit ("0.5 rad").
+    /// Yaw angle of the linearization: degrees, or with a unit ("0.5 rad"); at most
+    /// 1e6 rad in magnitude.
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     pub yaw: String,
     /// The exact model instead of the paper's: force and torque integrated over the
@@ -411,7 +415,8 @@ pub struct LgmssModelArgs {
     /// the paper's model.
     #[arg(long)]
     pub exact: bool,
-    /// Volume quadrature of --exact: Gauss nodes AXIALxRADIALxAZIMUTHAL.
+    /// Volume quadrature of --exact: Gauss nodes AXIALxRADIALxAZIMUTHAL. Nodes times
+    /// coils is at most 200000 field evaluations (about 6 s) unless --no-limits.
     #[arg(
         long,
         value_name = "AxRxP",
@@ -446,7 +451,8 @@ pub struct LgmssYawArgs {
 pub struct LgmssControlArgs {
     /// LGMSS model file (TOML) with an `[lgmss]` table.
     pub file: PathBuf,
-    /// Yaw angle of the design: degrees, or with a unit ("0.5 rad").
+    /// Yaw angle of the design: degrees, or with a unit ("0.5 rad"); at most 1e6 rad
+    /// in magnitude.
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     pub yaw: String,
     /// Shared options.
@@ -464,6 +470,9 @@ pub struct LgmssSimulateArgs {
     #[arg(long)]
     pub scenario: String,
     /// Simulated time: seconds, or with a unit ("500 ms"); default 1 s, 10 s for yaw360.
+    /// With --json the whole time series is printed, at most 32 MiB (about 40 s at the
+    /// default 1 ms --sample of eight coils) unless --no-limits; --csv writes it to a
+    /// file instead.
     #[arg(long)]
     pub duration: Option<String>,
     /// Force model: expansion (second-order field expansion at the actual pose) or

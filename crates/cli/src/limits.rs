@@ -7,11 +7,18 @@
 //!
 //! | what                                                   | default cap        | override                 |
 //! |--------------------------------------------------------|--------------------|--------------------------|
-//! | estimated memory of a command's results                | 4 GiB              | `--max-memory SIZE`, `--no-limits` |
+//! | estimated memory of a command's results                | 4 GiB (or half the address-space limit, `ulimit -v`, if lower) | `--max-memory SIZE`, `--no-limits` |
 //! | design-search candidates                               | 10 000 000         | `--no-limits`            |
 //! | simulation steps (duration / step or sample time)      | 100 000 000        | `--no-limits`            |
 //! | output samples of a simulation                         | by memory          | `--max-memory`           |
 //! | dense linear-algebra work (points x n^3 of a sweep)    | 1e13 operations    | `--no-limits`            |
+//! | coil field evaluations (quadrature nodes x coils)      | 200 000            | `--no-limits`            |
+//! | text on stdout (a JSON document or a table)            | 32 MiB             | `--no-limits`            |
+//!
+//! The stdout cap holds for `--json` and for the human tables alike: a result too big
+//! to read on a terminal or to parse in one piece (`lti bode --points 10000000`) is
+//! refused before it is computed; the options that write files (`--csv`, `--plot`,
+//! `--out`) are only bound by the memory cap.
 //!
 //! The estimates are deliberately rough (the dominant arrays and loops, not every
 //! allocation): they exist to refuse `--points 1000000000` in a millisecond instead
@@ -31,12 +38,21 @@ pub const MAX_CANDIDATES: f64 = 1e7;
 pub const MAX_STEPS: f64 = 1e8;
 /// Largest dense linear-algebra work (floating-point operations) without `--no-limits`.
 pub const MAX_OPERATIONS: f64 = 1e13;
+/// Largest text on stdout (bytes, estimated) without `--no-limits`.
+pub const MAX_STDOUT: f64 = 32.0 * 1024.0 * 1024.0;
+/// Most coil field evaluations (a coil's field and its derivatives at one quadrature
+/// node, some 30 us each) without `--no-limits`: about 6 s, 50 times the default
+/// quadrature of the example's eight coils.
+pub const MAX_FIELD_EVALUATIONS: f64 = 2e5;
 
 /// The caps in force for this run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
     /// Memory cap in bytes; `None` with `--no-limits`.
     pub max_memory: Option<u64>,
+    /// Whether the memory cap is half the process's address-space limit (lower than
+    /// [`DEFAULT_MAX_MEMORY`]), for messages.
+    pub from_address_space: bool,
     /// Whether the work caps apply (false with `--no-limits`).
     pub work: bool,
 }
@@ -45,8 +61,30 @@ impl Default for Limits {
     fn default() -> Self {
         Self {
             max_memory: Some(DEFAULT_MAX_MEMORY),
+            from_address_space: false,
             work: true,
         }
+    }
+}
+
+/// The soft address-space limit of this process (`ulimit -v`, `prlimit --as`) in
+/// bytes, from `/proc/self/limits`; `None` when unlimited or unknown (not Linux).
+pub fn address_space_limit() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let rest = text
+        .lines()
+        .find_map(|l| l.strip_prefix("Max address space"))?;
+    rest.split_whitespace().next()?.parse().ok()
+}
+
+/// The default memory cap: [`DEFAULT_MAX_MEMORY`], or half of `address_space` (the
+/// process's address-space limit) when that is lower, so that a command refuses what
+/// the limit would let fail mid-run (the other half is for code, stacks, thread
+/// arenas and what the estimates leave out). Also whether the limit decided.
+pub fn default_max_memory(address_space: Option<u64>) -> (u64, bool) {
+    match address_space {
+        Some(limit) if limit / 2 < DEFAULT_MAX_MEMORY => (limit / 2, true),
+        _ => (DEFAULT_MAX_MEMORY, false),
     }
 }
 
@@ -57,17 +95,25 @@ pub fn configure(max_memory: Option<&str>, no_limits: bool) -> Result<(), CliErr
     let limits = if no_limits {
         Limits {
             max_memory: None,
+            from_address_space: false,
             work: false,
         }
     } else {
+        let (max, from_address_space) = match max_memory {
+            Some(text) => (parse_size(text)?, false),
+            None => default_max_memory(address_space_limit()),
+        };
         Limits {
-            max_memory: Some(match max_memory {
-                Some(text) => parse_size(text)?,
-                None => DEFAULT_MAX_MEMORY,
-            }),
+            max_memory: Some(max),
+            from_address_space,
             work: true,
         }
     };
+    // The dense checks of the domain crates (which estimate what the CLI cannot up
+    // front: rotor matrices, eigensolver workspaces) refuse above the same cap.
+    if let Some(max) = limits.max_memory {
+        ambkit_lti::memory::lower_memory_limit(max);
+    }
     // A second call (none in the binary) keeps the first caps.
     let _ = LIMITS.set(limits);
     Ok(())
@@ -121,6 +167,8 @@ pub enum Work {
     Steps(f64),
     /// Floating-point operations of dense linear algebra.
     Operations(f64),
+    /// Evaluations of a coil's field and its derivatives at one point.
+    FieldEvaluations(f64),
 }
 
 impl Work {
@@ -129,11 +177,15 @@ impl Work {
             Work::Candidates(_) => MAX_CANDIDATES,
             Work::Steps(_) => MAX_STEPS,
             Work::Operations(_) => MAX_OPERATIONS,
+            Work::FieldEvaluations(_) => MAX_FIELD_EVALUATIONS,
         }
     }
     fn amount(&self) -> f64 {
         match self {
-            Work::Candidates(n) | Work::Steps(n) | Work::Operations(n) => *n,
+            Work::Candidates(n)
+            | Work::Steps(n)
+            | Work::Operations(n)
+            | Work::FieldEvaluations(n) => *n,
         }
     }
     fn unit(&self) -> &'static str {
@@ -141,6 +193,7 @@ impl Work {
             Work::Candidates(_) => "candidates",
             Work::Steps(_) => "steps",
             Work::Operations(_) => "floating-point operations",
+            Work::FieldEvaluations(_) => "coil field evaluations",
         }
     }
 }
@@ -159,6 +212,10 @@ pub struct Demand {
     pub work: Option<Work>,
     /// How to ask for less, e.g. "lower --points".
     pub smaller: String,
+    /// Estimated bytes printed on stdout (0 when nothing is printed).
+    pub stdout: f64,
+    /// The option that writes the same data to a file instead, if the command has one.
+    pub file_option: Option<&'static str>,
 }
 
 impl Demand {
@@ -171,7 +228,26 @@ impl Demand {
             what,
             bytes,
             work: None,
+            stdout: 0.0,
+            file_option: None,
         }
+    }
+
+    /// Names the option that writes the data to a file instead of stdout.
+    pub fn file_option(mut self, option: &'static str) -> Self {
+        self.file_option = Some(option);
+        self
+    }
+
+    /// Adds the text it prints on stdout: `numbers` numbers (as JSON or table cells,
+    /// about [`PRINTED_NUMBER`] bytes each) when `printed`, nothing otherwise.
+    pub fn prints(mut self, printed: bool, numbers: f64) -> Self {
+        self.stdout = if printed {
+            numbers * PRINTED_NUMBER
+        } else {
+            0.0
+        };
+        self
     }
 
     /// Adds the work it asks for.
@@ -197,11 +273,16 @@ impl Demand {
         {
             return Err(CliError::argument(
                 format!(
-                    "{} needs {} of memory for {}, above the {} limit",
+                    "{} needs {} of memory for {}, above the {} limit{}",
                     self.option,
                     describe_bytes(self.bytes),
                     self.what,
-                    describe_size(max)
+                    describe_size(max),
+                    if limits.from_address_space {
+                        " (half the address-space limit of the process, ulimit -v)"
+                    } else {
+                        ""
+                    }
                 ),
                 if self.bytes < 1e18 {
                     format!(
@@ -211,6 +292,25 @@ impl Demand {
                     )
                 } else {
                     format!("{}: no machine has that much memory", self.smaller)
+                },
+            ));
+        }
+        if limits.work && (self.stdout > MAX_STDOUT || self.stdout.is_nan()) {
+            return Err(CliError::argument(
+                format!(
+                    "{} would print {} on stdout for {}, above the {} limit of stdout",
+                    self.option,
+                    describe_bytes(self.stdout),
+                    self.what,
+                    describe_size(MAX_STDOUT as u64)
+                ),
+                match self.file_option {
+                    Some(file) => format!(
+                        "{}, write the data to a file with {file} (without --json), or lift \
+                         the limit with --no-limits",
+                        self.smaller
+                    ),
+                    None => format!("{}, or lift the limit with --no-limits", self.smaller),
                 },
             ));
         }
@@ -282,22 +382,63 @@ pub fn describe_count(n: f64) -> String {
 /// Bytes of one number written as text (JSON, CSV or a table cell).
 const TEXT_NUMBER: f64 = 24.0;
 
+/// Bytes of one number printed on stdout with its separator and indentation (pretty
+/// JSON puts each on its own indented line: 25 to 29 bytes; a table cell is shorter).
+pub const PRINTED_NUMBER: f64 = 30.0;
+
 /// A frequency sweep (`lti bode`, `system bode`) of `points` frequencies over
 /// `channels` input-output pairs of an `states`-state model: the complex response,
-/// magnitude and phase (8 + 16 + 16 bytes per value), the printed values, and the
-/// O(n^2) per point of the Hessenberg method.
-pub fn frequency_sweep(points: usize, channels: usize, states: usize) -> Demand {
+/// magnitude and phase (8 + 16 + 16 bytes per value), the printed values (a
+/// frequency, then magnitude and phase per channel, on stdout when `printed`), and
+/// the O(n^2) per point of the Hessenberg method.
+pub fn frequency_sweep(points: usize, channels: usize, states: usize, printed: bool) -> Demand {
+    sweep_demand(format!("--points {points}"), points, channels, states, printed)
+}
+
+/// [`frequency_sweep`] on the actual grid: `--points points` refined to `grid`
+/// frequencies around lightly damped poles (at most 30 per pole).
+pub fn frequency_grid(
+    points: usize,
+    grid: usize,
+    channels: usize,
+    states: usize,
+    printed: bool,
+) -> Demand {
+    sweep_demand(
+        format!("--points {points} ({grid} frequencies with the points added at resonances)"),
+        grid,
+        channels,
+        states,
+        printed,
+    )
+}
+
+fn sweep_demand(
+    option: String,
+    points: usize,
+    channels: usize,
+    states: usize,
+    printed: bool,
+) -> Demand {
     let (p, c, n) = (points as f64, channels.max(1) as f64, states as f64);
     Demand::memory(
-        format!("--points {points}"),
+        option,
         "the frequency response",
         p * (8.0 + c * (16.0 + 16.0 + 2.0 * TEXT_NUMBER + 16.0)),
     )
     .work(Work::Operations(p * (n * n + c * n)))
+    .prints(printed, p * (1.0 + 2.0 * c))
 }
 
-/// A step response (`lti step`) of `points` samples for every input-output pair.
-pub fn step_response(points: usize, inputs: usize, outputs: usize, states: usize) -> Demand {
+/// A step response (`lti step`) of `points` samples for every input-output pair
+/// (printed on stdout, a time and the outputs per sample and input, when `printed`).
+pub fn step_response(
+    points: usize,
+    inputs: usize,
+    outputs: usize,
+    states: usize,
+    printed: bool,
+) -> Demand {
     let (p, i, o, n) = (
         points as f64,
         inputs.max(1) as f64,
@@ -310,6 +451,7 @@ pub fn step_response(points: usize, inputs: usize, outputs: usize, states: usize
         p * i * (8.0 + TEXT_NUMBER + o * (8.0 + TEXT_NUMBER)),
     )
     .work(Work::Operations(p * i * n * n))
+    .prints(printed, p * i * (1.0 + o))
 }
 
 /// A time simulation keeping `samples` output samples of `numbers` values each (plus
@@ -345,13 +487,15 @@ pub fn design_search(file: &str, candidates: usize, cloud: bool) -> Demand {
 }
 
 /// A sweep of `points` dense problems of size `n` (an eigenvalue problem or a linear
-/// solve, about 10 n^3 operations each) keeping `values` numbers per point.
+/// solve, about 10 n^3 operations each) keeping `values` numbers per point (printed on
+/// stdout, with the point's parameter, when `printed`).
 pub fn dense_sweep(
     option: String,
     what: &'static str,
     points: usize,
     n: usize,
     values: usize,
+    printed: bool,
 ) -> Demand {
     let (p, n, v) = (points as f64, n as f64, values as f64);
     Demand::memory(
@@ -360,6 +504,44 @@ pub fn dense_sweep(
         p * v * (16.0 + TEXT_NUMBER) + 4.0 * 16.0 * n * n,
     )
     .work(Work::Operations(p * 10.0 * n * n * n))
+    .prints(printed, p * (v + 1.0))
+}
+
+/// The exact LGMSS model (`lgmss model --exact`): the field and its derivatives of
+/// each of `coils` coils at each of the `nodes` volume quadrature nodes set by
+/// `--quadrature text`.
+pub fn volume_quadrature(text: &str, nodes: usize, coils: usize) -> Demand {
+    let (n, c) = (nodes as f64, coils.max(1) as f64);
+    Demand::memory(
+        format!("--quadrature {text} ({nodes} nodes x {coils} coils)"),
+        "the exact model's volume integrals",
+        // Per coil and node: the wrench and its Jacobian (6 + 36 numbers) of a chunk.
+        n * 3.0 * 8.0,
+    )
+    .work(Work::FieldEvaluations(n * c))
+    .smaller("lower --quadrature (the default 8x5x12 converges for the bundled coils)")
+}
+
+/// Dense computations on the `n`-state model of `file` (`lti eig`, `lti c2d`, ...):
+/// `matrices` dense `n x n` matrices at once, about `cubes` n^3 operations, and
+/// `numbers` numbers printed on stdout when `printed` (the matrices of `lti c2d`).
+pub fn dense_model(
+    file: &std::path::Path,
+    n: usize,
+    matrices: f64,
+    cubes: f64,
+    printed: bool,
+    numbers: f64,
+) -> Demand {
+    let nf = n as f64;
+    Demand::memory(
+        format!("{} ({n} states)", file.display()),
+        "the dense state-space matrices",
+        matrices * 8.0 * nf * nf,
+    )
+    .work(Work::Operations(cubes * nf * nf * nf))
+    .prints(printed, numbers)
+    .smaller("use a model of lower order")
 }
 
 /// Field values at `points` points (with the first and second gradients when
@@ -408,6 +590,7 @@ mod tests {
         assert!(e.contains("4 GiB limit"), "{e}");
         let off = Limits {
             max_memory: None,
+            from_address_space: false,
             work: false,
         };
         d.check_against(off).unwrap();
@@ -416,5 +599,75 @@ mod tests {
         assert!(e.contains("1.1e9 candidates") && e.contains("1e7"), "{e}");
         w.check_against(off).unwrap();
         assert_eq!(describe_count(250_000.0), "250000");
+    }
+
+    /// Issue 11 (fuzz 939b113d1f46088a, dbad4b7136c062cf, 601ab07a2fcb5074): what a
+    /// command prints on stdout is capped like its memory, for JSON and tables alike,
+    /// and the message names the option, the estimate and the way out.
+    #[test]
+    fn stdout_above_its_cap_is_refused_unless_no_limits() {
+        let limits = Limits::default();
+        let big = frequency_sweep(10_000_000, 1, 2, true);
+        let e = big.check_against(limits).unwrap_err().to_string();
+        assert!(
+            e.contains("--points 10000000") && e.contains("on stdout") && e.contains("32 MiB"),
+            "{e}"
+        );
+        // Nothing printed (--quiet without --json): no stdout demand.
+        frequency_sweep(10_000_000, 1, 2, false)
+            .check_against(limits)
+            .unwrap();
+        frequency_sweep(400, 1, 2, true).check_against(limits).unwrap();
+        let off = Limits {
+            max_memory: None,
+            from_address_space: false,
+            work: false,
+        };
+        big.check_against(off).unwrap();
+        let csv = Demand::memory("--duration 1000", "the series", 1e3)
+            .prints(true, 1e8)
+            .file_option("--csv FILE");
+        let e = format!(
+            "{:?}",
+            miette::Report::new(csv.check_against(limits).unwrap_err())
+        );
+        assert!(e.contains("--csv FILE"), "{e}");
+    }
+
+    /// Issue 11 (fuzz 38d359e210f6396a): the exact model's quadrature is bounded by
+    /// its coil field evaluations.
+    #[test]
+    fn a_huge_volume_quadrature_is_refused() {
+        let limits = Limits::default();
+        let e = volume_quadrature("1000x10x10", 100_000, 8)
+            .check_against(limits)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--quadrature 1000x10x10") && e.contains("coil field evaluations"),
+            "{e}"
+        );
+        volume_quadrature("8x5x12", 480, 8)
+            .check_against(limits)
+            .unwrap();
+    }
+
+    /// The default memory cap follows a lower address-space limit (`ulimit -v`), so a
+    /// command under it is refused instead of failing to allocate.
+    #[test]
+    fn the_default_memory_cap_is_half_a_lower_address_space_limit() {
+        assert_eq!(default_max_memory(None), (DEFAULT_MAX_MEMORY, false));
+        assert_eq!(default_max_memory(Some(u64::MAX)), (DEFAULT_MAX_MEMORY, false));
+        assert_eq!(default_max_memory(Some(2 << 30)), (1 << 30, true));
+        let limits = Limits {
+            max_memory: Some(1 << 30),
+            from_address_space: true,
+            work: true,
+        };
+        let e = Demand::memory("--points 9", "x", 1.5e9)
+            .check_against(limits)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("ulimit -v"), "{e}");
     }
 }

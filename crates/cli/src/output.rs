@@ -4,6 +4,7 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use crate::error::CliError;
 
@@ -34,10 +35,47 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
 /// directly, and to a regular file (or a new path) atomically, via a temporary file
 /// beside it and a rename ([`ambkit_report::write_output`]).
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    check_read_files()?;
     ambkit_report::write_output(path, bytes).map_err(|e| CliError::Write {
         path: path.to_path_buf(),
         message: e.to_string(),
     })
+}
+
+/// The outputs of this run (from [`check_files`]), for [`check_read_files`].
+static OUTPUTS: OnceLock<Vec<NamedFile>> = OnceLock::new();
+
+/// Refuses (bad input, exit code 2) an output of this run that is a file the command
+/// has read since [`check_files`]: the side files a model names (a matrix file
+/// `a = "A.npy"`, an amplifier catalog), which are only known once the model is read.
+/// Called when a model is loaded and before every output is written.
+pub fn check_read_files() -> Result<(), CliError> {
+    let Some(outputs) = OUTPUTS.get() else {
+        return Ok(());
+    };
+    let read = ambkit_model::input::files_read();
+    if read.is_empty() {
+        return Ok(());
+    }
+    let read: Vec<(&PathBuf, FileId)> = read.iter().map(|p| (p, identity(p))).collect();
+    for out in outputs {
+        if ambkit_report::is_special(&out.path) {
+            continue;
+        }
+        let id = identity(&out.path);
+        if let Some((input, _)) = read.iter().find(|(_, i)| *i == id) {
+            return Err(CliError::argument(
+                format!(
+                    "{} {} is the input {} the model reads: writing it would destroy the input",
+                    out.option,
+                    out.path.display(),
+                    input.display()
+                ),
+                format!("write {} to another file", out.option),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// One file named on the command line: the option that named it (`"FILE"`,
@@ -128,6 +166,7 @@ pub fn check_files(inputs: &[NamedFile], outputs: &[NamedFile]) -> Result<(), Cl
         }
         seen.push((out, id));
     }
+    let _ = OUTPUTS.set(outputs.to_vec());
     Ok(())
 }
 

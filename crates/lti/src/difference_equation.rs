@@ -18,7 +18,7 @@
 
 use crate::error::{LtiError, Result};
 use crate::polynomial::Polynomial;
-use crate::state_space::Timebase;
+use crate::state_space::{Timebase, check_finite_slice};
 use crate::transfer_function::TransferFunction;
 
 /// The z-domain polynomials of spec 7.18 step 4: `y alpha(z) = x beta(z)`.
@@ -77,11 +77,13 @@ pub fn tustin_polynomials(
         });
     }
     let basis: Vec<Vec<f64>> = (0..=n).map(|i| bilinear_basis(i, n)).collect();
-    Ok(TustinPolynomials {
-        alpha: substitute(den, &basis, k),
-        beta: substitute(num, &basis, k),
-        ts,
-    })
+    let alpha = substitute(den, &basis, k);
+    let beta = substitute(num, &basis, k);
+    // Finite coefficients times powers of k = 2 / tau can overflow (a coefficient
+    // near 1e308, or a high order at a short sample time): an error, not inf.
+    check_finite_slice("the Tustin denominator alpha(z) (overflowed)", &alpha)?;
+    check_finite_slice("the Tustin numerator beta(z) (overflowed)", &beta)?;
+    Ok(TustinPolynomials { alpha, beta, ts })
 }
 
 /// Spec 7.18 steps 1-7 in one call: the causal, input-delayed difference equation.
@@ -155,9 +157,17 @@ impl TustinPolynomials {
                 rcond: 0.0,
             });
         }
+        let output_coeffs: Vec<f64> = self.alpha[1..].iter().map(|a| -a / lead).collect();
+        let input_coeffs: Vec<f64> = self.beta.iter().map(|b| b / lead).collect();
+        // A tiny leading coefficient against large ones overflows the quotients.
+        check_finite_slice(
+            "the recursion's output coefficients (overflowed)",
+            &output_coeffs,
+        )?;
+        check_finite_slice("the recursion's input coefficients (overflowed)", &input_coeffs)?;
         Ok(DifferenceEquation {
-            output_coeffs: self.alpha[1..].iter().map(|a| -a / lead).collect(),
-            input_coeffs: self.beta.iter().map(|b| b / lead).collect(),
+            output_coeffs,
+            input_coeffs,
             ts: self.ts,
         })
     }

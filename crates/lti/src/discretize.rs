@@ -25,7 +25,7 @@ use crate::error::{LtiError, Result};
 use crate::expm::expm;
 use crate::linalg::{identity, solve};
 use crate::names::SignalNames;
-use crate::state_space::{StateSpace, Timebase};
+use crate::state_space::{StateSpace, Timebase, check_finite};
 
 /// How a continuous system is turned into a difference equation.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -145,6 +145,12 @@ pub fn discretize(
             }
         }
     };
+    // Finite inputs can still overflow (entries near 1e308, an extreme sample time):
+    // an error naming the matrix, never an infinite or NaN entry in the result.
+    check_finite("Phi (overflowed)", &phi)?;
+    check_finite("Gamma (overflowed)", &gamma)?;
+    check_finite("the discrete C (overflowed)", &c)?;
+    check_finite("the discrete D (overflowed)", &d)?;
     Ok(Discretization {
         phi,
         gamma,

@@ -368,7 +368,7 @@ fn real_evd(a: &Mat<f64>, vectors: bool) -> Result<RawEvd> {
     let mut mem = MemBuffer::try_new(scratch).map_err(|_| LtiError::TooLarge {
         what: format!("the eigensolver workspace for a {n} x {n} matrix"),
         bytes: scratch.size_bytes() as u64,
-        limit: crate::memory::MEMORY_LIMIT,
+        limit: crate::memory::memory_limit(),
     })?;
     evd::evd_real(
         bal.balanced.as_ref(),

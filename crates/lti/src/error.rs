@@ -100,7 +100,7 @@ pub enum LtiError {
     #[error("{0}")]
     Invalid(String),
     /// A computation whose estimated working memory exceeds
-    /// [`crate::memory::MEMORY_LIMIT`]; refused before anything is allocated.
+    /// [`crate::memory::memory_limit`]; refused before anything is allocated.
     #[error(
         "{what} would need about {} of memory (estimate), more than the {} ambkit allows one dense computation; reduce the problem size",
         crate::memory::format_bytes(*bytes),
@@ -112,7 +112,7 @@ pub enum LtiError {
         what: String,
         /// The estimated bytes.
         bytes: u64,
-        /// The limit, bytes ([`crate::memory::MEMORY_LIMIT`]).
+        /// The limit, bytes ([`crate::memory::memory_limit`]).
         limit: u64,
     },
 }

@@ -38,10 +38,19 @@ use crate::freqresp::{FrequencyOptions, evaluate, frequency_response, point};
 use crate::linalg::{solve_complex, to_complex};
 use crate::state_space::{StateSpace, Timebase};
 
+/// The widest margin search range, in decades of frequency (with the default 100
+/// points per decade, a grid of 6000 points); the range of a loop whose poles and
+/// zeros span more is refused ([`LtiError::Invalid`]).
+pub const MAX_SEARCH_DECADES: f64 = 60.0;
+
+/// The densest margin search grid, points per decade.
+pub const MAX_POINTS_PER_DECADE: usize = 10_000;
+
 /// Options of [`margins_with`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MarginOptions {
-    /// Density of the logarithmic search grid (default 100 points per decade).
+    /// Density of the logarithmic search grid (default 100 points per decade, at
+    /// most [`MAX_POINTS_PER_DECADE`]).
     pub points_per_decade: usize,
     /// Search range `(low, high)` in rad/s; `None` (default) chooses it from the
     /// poles, zeros and asymptotes of `L`. Discrete loops are clipped at `pi / Ts`.
@@ -145,11 +154,11 @@ pub fn margins_with(l: &StateSpace, options: &MarginOptions) -> Result<Stability
             outputs: l.outputs(),
         });
     }
-    if options.points_per_decade < 2 {
+    if !(2..=MAX_POINTS_PER_DECADE).contains(&options.points_per_decade) {
         return Err(LtiError::OutOfRange {
             name: "points per decade",
             value: options.points_per_decade as f64,
-            valid: "at least 2".into(),
+            valid: format!("from 2 to {MAX_POINTS_PER_DECADE}"),
         });
     }
     if (1.0 + l.d()[(0, 0)]).abs() <= f64::EPSILON {
@@ -177,6 +186,26 @@ pub fn margins_with(l: &StateSpace, options: &MarginOptions) -> Result<Stability
     if hi <= lo {
         return Err(LtiError::Invalid(format!(
             "margin search range ({lo}, {hi}) rad/s is empty"
+        )));
+    }
+    // The grid has `points_per_decade` points per decade of the range: a loop whose
+    // poles and zeros span hundreds of decades (a coefficient near 1e308) would ask
+    // for an unbounded grid.
+    let decades = (hi / lo).log10();
+    if !(lo.is_finite() && lo > 0.0 && hi.is_finite() && decades <= MAX_SEARCH_DECADES) {
+        let span = |w: f64| {
+            if w.is_finite() {
+                format!("{w:.3e} rad/s")
+            } else {
+                "beyond the floating-point range".to_string()
+            }
+        };
+        return Err(LtiError::Invalid(format!(
+            "the poles, zeros and asymptotic crossovers of L span from {} to {}, more than \
+             the {MAX_SEARCH_DECADES} decades a margin search covers: the loop's coefficients \
+             span too many orders of magnitude (rescale the model)",
+            span(lo),
+            span(hi)
         )));
     }
     let grid = search_grid(lo, hi, options.points_per_decade, &resonances, nyquist);

@@ -9,7 +9,10 @@
 //! machine swap.
 //!
 //! The limit is a ceiling for the library, not a policy: a front end may refuse
-//! much less (the CLI has its own caps), never more.
+//! much less (the CLI has its own caps), never more. A front end whose own memory
+//! cap is lower hands it to every dense check of the process with
+//! [`lower_memory_limit`] (the CLI does, with its `--max-memory` cap), so an
+//! analysis it cannot estimate up front is still refused before it allocates.
 //!
 //! ```
 //! use ambkit_lti::memory::{MEMORY_LIMIT, check_memory, dense_bytes};
@@ -20,11 +23,29 @@
 //! assert!(dense_bytes(200_001, 200_001) > MEMORY_LIMIT);
 //! ```
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use crate::error::{LtiError, Result};
 
 /// The most working memory (bytes) one dense ambkit computation may allocate:
 /// 8 GiB. Estimates above it are refused with [`LtiError::TooLarge`].
 pub const MEMORY_LIMIT: u64 = 8 << 30;
+
+/// The limit in force: [`MEMORY_LIMIT`] or what [`lower_memory_limit`] set.
+static LIMIT: AtomicU64 = AtomicU64::new(MEMORY_LIMIT);
+
+/// Lowers the limit of every later check in this process to `bytes` (a front
+/// end's memory cap); a limit above the current one is ignored: the limit can
+/// only go down.
+pub fn lower_memory_limit(bytes: u64) {
+    LIMIT.fetch_min(bytes, Ordering::Relaxed);
+}
+
+/// The limit of [`check_memory`]: [`MEMORY_LIMIT`] unless lowered by
+/// [`lower_memory_limit`].
+pub fn memory_limit() -> u64 {
+    LIMIT.load(Ordering::Relaxed)
+}
 
 /// Bytes of a dense `rows x cols` matrix of `f64` (saturating, never overflows).
 pub fn dense_bytes(rows: usize, cols: usize) -> u64 {
@@ -45,17 +66,18 @@ pub fn band_bytes(n: usize, kl: usize, ku: usize) -> u64 {
     dense_bytes(n, kl.saturating_mul(2).saturating_add(ku).saturating_add(1))
 }
 
-/// Ok when `bytes` is within [`MEMORY_LIMIT`]; otherwise [`LtiError::TooLarge`]
+/// Ok when `bytes` is within [`memory_limit`]; otherwise [`LtiError::TooLarge`]
 /// naming `what` (e.g. `"the state matrix of a transfer function of order
 /// 200001"`) and the estimate.
 pub fn check_memory(what: impl Into<String>, bytes: u64) -> Result<()> {
-    if bytes <= MEMORY_LIMIT {
+    let limit = memory_limit();
+    if bytes <= limit {
         Ok(())
     } else {
         Err(LtiError::TooLarge {
             what: what.into(),
             bytes,
-            limit: MEMORY_LIMIT,
+            limit,
         })
     }
 }

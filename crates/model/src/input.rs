@@ -9,10 +9,27 @@
 use std::fs::File;
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// The largest input file ambkit reads: 256 MiB (a model file is a few kB; a dense
 /// 4000 x 4000 matrix as CSV is about 100 MB).
 pub const MAX_INPUT_BYTES: u64 = 256 * 1024 * 1024;
+
+/// Every file opened by [`read_bounded`] in this process, in order (paths as given).
+static READ: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn record(path: &Path) {
+    if let Ok(mut read) = READ.lock() {
+        read.push(path.to_path_buf());
+    }
+}
+
+/// The files this process has opened for reading so far through [`read_bounded`]
+/// (model files and the side files they name: matrix files, catalogs, point lists),
+/// so that a front end can refuse to write an output over one of them.
+pub fn files_read() -> Vec<PathBuf> {
+    READ.lock().map(|r| r.clone()).unwrap_or_default()
+}
 
 /// Why an input file could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -125,6 +142,7 @@ pub fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
         source,
     };
     let file = File::open(path).map_err(io)?;
+    record(path);
     let meta = file.metadata().map_err(io)?;
     if meta.is_dir() {
         return Err(InputError::Directory {

@@ -682,13 +682,21 @@ fn read_segment(
         }
         (Some(n), None) => {
             let count = match seg.get("elements") {
-                Some(e) => whole(
-                    cx,
-                    e,
-                    &seg.key_path("elements"),
-                    1,
-                    "the element count must be a whole number >= 1",
-                ),
+                // Bounded before the elements are allocated (`elements = 1e9` would
+                // ask for gigabytes).
+                Some(e) => {
+                    let valid = format!(
+                        "the element count must be a whole number from 1 to {} (the most shaft elements a rotor may have)",
+                        ambkit_rotor::MAX_SHAFT_ELEMENTS
+                    );
+                    match whole(cx, e, &seg.key_path("elements"), 1, &valid) {
+                        Some(c) if c > ambkit_rotor::MAX_SHAFT_ELEMENTS => {
+                            cx.push(out_of_range(e, &seg.key_path("elements"), &valid));
+                            None
+                        }
+                        c => c,
+                    }
+                }
                 None => Some(1),
             };
             let length = cx.quantity(n, &seg.key_path("length"), Dimension::LENGTH);

@@ -18,7 +18,8 @@ use crate::table::{Align, Cell, Column, Table};
 /// The EIGS table (spec Table 8.3) as two [`Table`]s: real eigenvalues, then
 /// complex pairs. Either may have no rows. The last column is each entry's
 /// verdict, `stable`, `marginal` or `unstable` (the tolerance of
-/// [`ambkit_lti::stability`]).
+/// [`ambkit_lti::stability`]). A marginal real exponent has no time constant: its
+/// cell is `-` (never a printed `inf`).
 ///
 /// # Errors
 /// None in practice; a [`ReportError`](crate::ReportError) would mean a
@@ -45,9 +46,11 @@ pub fn eigen_tables(table: &EigenTable) -> Result<[Table; 2]> {
         let exponent = tidy(mode.exponent);
         real.push_row([
             Cell::from(exponent),
+            // A marginal (zero) exponent has no time constant: `-`, never `inf`
+            // (the JSON has null).
             mode.time_constant
-                .filter(|_| exponent != 0.0)
-                .map_or(Cell::from("inf"), Cell::from),
+                .filter(|t| exponent != 0.0 && t.is_finite())
+                .map_or(Cell::from("-"), Cell::from),
             verdict(mode.stability),
         ])?;
     }
@@ -499,7 +502,7 @@ mod tests {
 Real eigenvalues
 exponent [1/s]  time constant [s]  stability
 --------------  -----------------  ---------
-             0                inf  marginal
+             0                  -  marginal
             -2                0.5  stable
 
 Complex eigenvalues (one per conjugate pair)

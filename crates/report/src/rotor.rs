@@ -432,6 +432,9 @@ pub fn bandwidth_sweep_svg(
 }
 
 /// A sweep as a table: the parameter column, then one column per curve (in `unit`).
+/// A value a curve does not have at a point (its vector is shorter, or the value is
+/// NaN or infinite: a root that point does not have) is left empty, never printed
+/// as `NaN`.
 ///
 /// # Errors
 /// None in practice.
@@ -453,7 +456,9 @@ pub fn sweep_table(
         .number_format(NumberFormat::significant(5));
     for (i, p) in parameter.iter().enumerate() {
         let mut row = vec![Cell::from(*p)];
-        row.extend(curves.iter().map(|(_, v)| Cell::from(v.get(i).copied())));
+        row.extend(curves.iter().map(|(_, v)| {
+            Cell::from(v.get(i).copied().filter(|x| x.is_finite()))
+        }));
         table.push_row(row)?;
     }
     Ok(table)
@@ -506,10 +511,14 @@ mod tests {
         let curves = vec![
             ("a".to_string(), vec![1.0, 2.0]),
             ("b".to_string(), vec![3.0]),
+            ("c".to_string(), vec![f64::NAN, f64::INFINITY]),
         ];
         let t = sweep_table("s", Column::new("k"), &[10.0, 20.0], &curves, "Hz").unwrap();
         assert_eq!(t.rows().len(), 2);
         assert_eq!(t.rows()[1][2], Cell::Empty);
+        assert_eq!(t.rows()[0][3], Cell::Empty);
+        assert_eq!(t.rows()[1][3], Cell::Empty);
+        assert!(!t.to_text().contains("NaN") && !t.to_text().contains("inf"));
         assert_eq!(zone_label(IsoZone::C), "C");
         assert_eq!(whirl_label(Whirl::Backward), "backward");
     }

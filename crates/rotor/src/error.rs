@@ -8,6 +8,14 @@ pub enum RotorError {
     /// A rotor needs at least one shaft element.
     #[error("the rotor has no shaft elements; give at least one")]
     NoShaft,
+    /// More shaft elements than [`crate::rotor::MAX_SHAFT_ELEMENTS`].
+    #[error("the rotor has {elements} shaft elements; at most {max} are allowed")]
+    TooManyElements {
+        /// Shaft elements given.
+        elements: usize,
+        /// The limit ([`crate::rotor::MAX_SHAFT_ELEMENTS`]).
+        max: usize,
+    },
     /// A property of an element is out of its valid range.
     #[error("{element}: {property} = {value} is invalid; it must be {valid}")]
     InvalidProperty {
@@ -120,7 +128,7 @@ pub enum RotorError {
         elements: usize,
         /// Estimated bytes.
         bytes: u64,
-        /// The limit ([`ambkit_lti::memory::MEMORY_LIMIT`]), bytes.
+        /// The limit ([`ambkit_lti::memory::memory_limit`]), bytes.
         limit: u64,
     },
     /// An error from the linear-systems crate.
@@ -131,11 +139,12 @@ pub enum RotorError {
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, RotorError>;
 
-/// Ok when `bytes` is within [`ambkit_lti::memory::MEMORY_LIMIT`], otherwise
+/// Ok when `bytes` is within [`ambkit_lti::memory::memory_limit`], otherwise
 /// [`RotorError::TooLarge`] for `what` on `dofs` DOFs of a rotor with `elements`
 /// shaft elements.
 pub(crate) fn check_memory(what: &str, dofs: usize, elements: usize, bytes: u64) -> Result<()> {
-    if bytes <= ambkit_lti::memory::MEMORY_LIMIT {
+    let limit = ambkit_lti::memory::memory_limit();
+    if bytes <= limit {
         return Ok(());
     }
     Err(RotorError::TooLarge {
@@ -143,7 +152,7 @@ pub(crate) fn check_memory(what: &str, dofs: usize, elements: usize, bytes: u64)
         dofs,
         elements,
         bytes,
-        limit: ambkit_lti::memory::MEMORY_LIMIT,
+        limit,
     })
 }
 

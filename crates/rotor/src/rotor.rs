@@ -24,6 +24,12 @@ pub struct Rotor {
     positions: Vec<f64>,
 }
 
+/// The most shaft elements a rotor may have: 100 000 elements are 400 004 DOFs,
+/// far beyond any dense analysis (a rotor model needs tens to hundreds), and a
+/// bound that keeps a mistyped `elements = 1e9` from allocating gigabytes before
+/// any analysis can refuse it.
+pub const MAX_SHAFT_ELEMENTS: usize = 100_000;
+
 /// Collects the elements of a [`Rotor`].
 #[derive(Debug, Default)]
 pub struct RotorBuilder {
@@ -79,6 +85,12 @@ impl RotorBuilder {
     pub fn build(self) -> Result<Rotor> {
         if self.shaft.is_empty() {
             return Err(RotorError::NoShaft);
+        }
+        if self.shaft.len() > MAX_SHAFT_ELEMENTS {
+            return Err(RotorError::TooManyElements {
+                elements: self.shaft.len(),
+                max: MAX_SHAFT_ELEMENTS,
+            });
         }
         let name = |kind, index| ElementId { kind, index }.to_string();
         for (i, e) in self.shaft.iter().enumerate() {

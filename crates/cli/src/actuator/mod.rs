@@ -14,7 +14,9 @@ use crate::error::CliError;
 
 /// Loads and validates an actuator model file (errors carry the file, line and key).
 pub fn load(path: &Path) -> Result<ActuatorModel, CliError> {
-    Ok(load_actuator_model(path)?)
+    let model = load_actuator_model(path)?;
+    crate::output::check_read_files()?;
+    Ok(model)
 }
 
 /// The model's force components as the engine's type.

@@ -111,7 +111,9 @@ pub fn run(args: &CapacityTableArgs) -> Result<(), CliError> {
         .number_format(ambkit_report::NumberFormat::fixed(3));
     for row in &table.rows {
         let mut cells = vec![ambkit_report::Cell::from(
-            row.n_poles.map_or("inf".to_string(), |n| n.to_string()),
+            // The last row is the limit of many legs (n -> oo): a word, not `inf`
+            // (its JSON `legs` is null).
+            row.n_poles.map_or("limit".to_string(), |n| n.to_string()),
         )];
         for (v, &proven) in row.values.iter().zip(&row.proven) {
             cells.push(match v {
@@ -123,6 +125,11 @@ pub fn run(args: &CapacityTableArgs) -> Result<(), CliError> {
         t.push_row(cells)?;
     }
     let mut text = t.to_text();
+    if table.rows.iter().any(|r| r.n_poles.is_none()) {
+        text.push_str(
+            "\nThe `limit` row is the limit of infinitely many legs, f_c -> f_i / 2 (both arrangements).",
+        );
+    }
     text.push_str(
         "\nEvery value is the certified worst-direction capacity of the stator's magnetic network \
          (the same solver as `ambkit actuator capacity`); \"(unproven)\" would mark a best \

@@ -83,7 +83,10 @@ pub fn run(command: &DesignCommand) -> Result<(), CliError> {
 
 /// Loads a design spec.
 pub fn load(path: &Path) -> Result<DesignSpec, CliError> {
-    Ok(ambkit_model::load_design_spec(path)?)
+    let spec = ambkit_model::load_design_spec(path)?;
+    // An amplifier catalog the spec names is an input too.
+    crate::output::check_read_files()?;
+    Ok(spec)
 }
 
 /// The model-file word of a coil arrangement.

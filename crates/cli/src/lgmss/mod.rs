@@ -17,10 +17,18 @@ use crate::error::CliError;
 
 /// Loads and validates an LGMSS model file (errors carry the file, line and key).
 pub fn load(path: &Path) -> Result<LgmssModel, CliError> {
-    Ok(load_lgmss_model(path)?)
+    let model = load_lgmss_model(path)?;
+    crate::output::check_read_files()?;
+    Ok(model)
 }
 
-/// A yaw angle from the command line: a bare number in degrees, or with a unit.
+/// The largest yaw angle magnitude accepted, rad (about 5.7e7 deg). The model is
+/// periodic in yaw, and beyond this an angle (and its value in degrees) loses the
+/// precision that tells one orientation from another.
+pub const MAX_YAW_RAD: f64 = 1e6;
+
+/// A yaw angle from the command line: a bare number in degrees, or with a unit; at
+/// most [`MAX_YAW_RAD`] in magnitude.
 pub fn yaw_arg(text: &str) -> Result<f64, CliError> {
     let t = text.trim();
     let parsed = match t.parse::<f64>() {
@@ -28,7 +36,14 @@ pub fn yaw_arg(text: &str) -> Result<f64, CliError> {
         Err(_) => parse_quantity(t, Dimension::ANGLE).map_err(|e| e.to_string()),
     };
     match parsed {
-        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) if v.is_finite() && v.abs() <= MAX_YAW_RAD => Ok(v),
+        Ok(v) if v.is_finite() => Err(CliError::argument(
+            format!(
+                "--yaw {text:?} is out of range: |yaw| must be at most {MAX_YAW_RAD:e} rad ({} deg)",
+                ambkit_report::NumberFormat::significant(3).format(MAX_YAW_RAD.to_degrees())
+            ),
+            "the model is periodic in yaw: give the angle modulo 360 deg, e.g. --yaw 30",
+        )),
         Ok(_) => Err(CliError::argument(
             format!("--yaw {text:?} is not finite"),
             "give a finite angle, e.g. --yaw 30 or --yaw \"0.5 rad\"",

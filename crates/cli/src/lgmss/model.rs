@@ -238,6 +238,16 @@ pub fn run(args: &LgmssModelArgs) -> Result<(), CliError> {
     let yaw = super::yaw_arg(&args.yaw)?;
     let exact = if args.exact {
         let nodes = quadrature_arg(&args.quadrature)?;
+        let count = nodes
+            .axial
+            .saturating_mul(nodes.radial)
+            .saturating_mul(nodes.azimuthal);
+        crate::limits::volume_quadrature(
+            &args.quadrature,
+            count,
+            model.suspension.array().len(),
+        )
+        .check()?;
         Some(ExactModel::new(
             &model.suspension,
             yaw,

@@ -194,7 +194,11 @@ fn size_check(
     // time, 13 states, the commanded yaw, 3 attitude errors, the currents.
     let numbers = 1 + 13 + 1 + 3 + coils;
     let written = args.csv.is_some() || args.common.json;
-    crate::limits::simulation(sample_text, samples, numbers, written, None).check()?;
+    // With --json the whole time series is printed on stdout.
+    crate::limits::simulation(sample_text, samples, numbers, written, None)
+        .prints(args.common.json, samples * numbers as f64)
+        .file_option("--csv FILE")
+        .check()?;
     if let Some(steps) = steps {
         let step_text = match option {
             Some(o) => format!("{duration_text} with {o}"),

@@ -26,6 +26,9 @@ struct BodeOutput<'a> {
 /// Runs the subcommand.
 pub fn run(args: &BodeArgs) -> Result<(), CliError> {
     let model = super::load(&args.file)?;
+    // The poles for the grid and the Hessenberg form (about 15 n^3); the sweep
+    // itself is checked with its points below.
+    super::check_size(&args.file, &model, 4.0, 15.0, false, |_, _, _| 0.0)?;
     let sys = model.to_state_space()?;
     if sys.inputs() == 0 || sys.outputs() == 0 {
         return Err(CliError::argument(
@@ -36,9 +39,13 @@ pub fn run(args: &BodeArgs) -> Result<(), CliError> {
             "give b and c in [state_space], or use a [transfer_function]",
         ));
     }
-    crate::limits::frequency_sweep(args.points, sys.inputs() * sys.outputs(), sys.states())
-        .check()?;
+    let printed = args.common.json || !args.common.quiet;
+    let channels = sys.inputs() * sys.outputs();
+    crate::limits::frequency_sweep(args.points, channels, sys.states(), printed).check()?;
     let omega = frequencies(args, &sys)?;
+    // The grid has points added around lightly damped poles: its real size counts.
+    crate::limits::frequency_grid(args.points, omega.len(), channels, sys.states(), printed)
+        .check()?;
     let method = match args.method {
         BodeMethod::Auto => FrequencyMethod::Auto,
         BodeMethod::Direct => FrequencyMethod::Direct,

@@ -99,15 +99,36 @@ pub fn run(args: &C2dArgs) -> Result<(), CliError> {
             (DiscretizationMethod::ZeroOrderHold, "zoh", "u(t)")
         }
     };
+    // The matrix exponential or the Tustin solve (at most about 40 n^3); Phi, Gamma,
+    // C and D are printed, with the polynomials of a transfer function.
+    super::check_size(
+        &args.file,
+        &model,
+        8.0,
+        40.0,
+        args.common.json || !args.common.quiet,
+        |n, m, p| n * n + n * m + p * n + p * m + 4.0 * (n + 1.0),
+    )?;
     let sys = model.to_state_space()?;
     // The model is valid and the method known: a failure here comes from --ts (a
     // pole at 2 / ts makes the Tustin map singular; an absurd --ts overflows).
     let ts_error = |e: ambkit_lti::LtiError| match e {
-        ambkit_lti::LtiError::Singular { .. }
-        | ambkit_lti::LtiError::OutOfRange { .. }
-        | ambkit_lti::LtiError::NonFinite { .. } => CliError::argument(
-            format!("--ts {:?}: {e}", args.ts),
-            "choose another sample time (a model pole at 2 / ts makes the Tustin map singular)",
+        ambkit_lti::LtiError::Singular { .. } | ambkit_lti::LtiError::OutOfRange { .. } => {
+            CliError::argument(
+                format!("--ts {:?}: {e}", args.ts),
+                "choose another sample time (a model pole at 2 / ts makes the Tustin map singular)",
+            )
+        }
+        // Finite coefficients and sample time whose result overflows (a coefficient
+        // near 1e308, powers of 2 / ts of a high order).
+        ambkit_lti::LtiError::NonFinite { .. } => CliError::argument(
+            format!(
+                "--ts {:?} with the coefficients of {}: {e}",
+                args.ts,
+                args.file.display()
+            ),
+            "the result does not fit in double precision: rescale the model's coefficients \
+             (they must stay far below 1e308 with their powers of 2 / ts) or choose another --ts",
         ),
         other => CliError::Analysis(other),
     };

@@ -34,6 +34,16 @@ struct Complex {
 /// Runs the subcommand.
 pub fn run(args: &EigArgs) -> Result<(), CliError> {
     let model = super::load(&args.file)?;
+    // Balancing, Hessenberg and the Schur form (about 15 n^3); the table prints a
+    // row of three numbers per eigenvalue.
+    super::check_size(
+        &args.file,
+        &model,
+        4.0,
+        15.0,
+        args.common.json || !args.common.quiet,
+        |n, _, _| 3.0 * n,
+    )?;
     let sys = model.to_state_space()?;
     let values = eigenvalues(sys.a())?;
     // A discrete model is judged on the unit circle, not on the real part.

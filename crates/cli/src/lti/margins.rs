@@ -54,6 +54,9 @@ fn loop_stability(sys: &StateSpace) -> Result<(usize, bool), CliError> {
 /// Runs the subcommand.
 pub fn run(args: &MarginsArgs) -> Result<(), CliError> {
     let model = super::load(&args.file)?;
+    // Poles, zeros, and one complex solve per point of a grid of some thousands of
+    // frequencies (about 5000 n^3).
+    super::check_size(&args.file, &model, 6.0, 5000.0, false, |_, _, _| 0.0)?;
     let sys = model.to_state_space()?;
     if !sys.is_siso() {
         return Err(CliError::argument(

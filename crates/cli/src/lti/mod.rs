@@ -9,13 +9,41 @@ pub mod step;
 use std::path::Path;
 
 use ambkit_model::units::{Dimension, parse_quantity};
-use ambkit_model::{LtiModel, load_lti_model};
+use ambkit_model::{LtiModel, LtiSystem, load_lti_model};
 
 use crate::error::CliError;
 
 /// Loads and validates a model file (errors carry the file, line and key).
 pub fn load(path: &Path) -> Result<LtiModel, CliError> {
-    Ok(load_lti_model(path)?)
+    let model = load_lti_model(path)?;
+    // The matrix files the model names are inputs too.
+    crate::output::check_read_files()?;
+    Ok(model)
+}
+
+/// The size of `model`'s state-space form without building it: (states, inputs,
+/// outputs). A transfer function of order n becomes n dense states.
+pub fn size(model: &LtiModel) -> (usize, usize, usize) {
+    match &model.system {
+        LtiSystem::StateSpace(ss) => (ss.states(), ss.inputs(), ss.outputs()),
+        LtiSystem::TransferFunction(tf) => (tf.denominator().degree(), 1, 1),
+    }
+}
+
+/// Refuses (before the state-space form is built) a model whose dense matrices,
+/// `matrices` of them at once with about `cubes` n^3 operations, or whose `numbers`
+/// printed numbers (when `printed`) are above the size policy's caps.
+pub fn check_size(
+    file: &Path,
+    model: &LtiModel,
+    matrices: f64,
+    cubes: f64,
+    printed: bool,
+    numbers: impl Fn(f64, f64, f64) -> f64,
+) -> Result<(), CliError> {
+    let (n, m, p) = size(model);
+    let numbers = numbers(n as f64, m as f64, p as f64);
+    crate::limits::dense_model(file, n, matrices, cubes, printed, numbers).check()
 }
 
 /// Reads a command-line quantity: a bare number in SI units (or Hz for

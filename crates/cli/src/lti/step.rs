@@ -38,6 +38,9 @@ pub fn run(args: &StepArgs) -> Result<(), CliError> {
         ));
     }
     let model = super::load(&args.file)?;
+    // The matrix exponential of the sample step (about 40 n^3); the samples are
+    // checked with --points below.
+    super::check_size(&args.file, &model, 8.0, 40.0, false, |_, _, _| 0.0)?;
     let sys = model.to_state_space()?;
     if sys.inputs() == 0 || sys.outputs() == 0 {
         return Err(CliError::argument(
@@ -48,7 +51,14 @@ pub fn run(args: &StepArgs) -> Result<(), CliError> {
             "give b and c in [state_space], or use a [transfer_function]",
         ));
     }
-    crate::limits::step_response(args.points, sys.inputs(), sys.outputs(), sys.states()).check()?;
+    crate::limits::step_response(
+        args.points,
+        sys.inputs(),
+        sys.outputs(),
+        sys.states(),
+        args.common.json || !args.common.quiet,
+    )
+    .check()?;
     let options = ResponseOptions {
         duration,
         samples: Some(args.points),

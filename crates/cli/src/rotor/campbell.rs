@@ -49,6 +49,7 @@ pub fn run(args: &CampbellArgs) -> Result<(), CliError> {
         n,
         2 * super::dofs(&model),
         4 * args.count,
+        args.common.json || !args.common.quiet,
     )
     .check()?;
     let speeds = super::linspace(lo, hi, n);

@@ -65,6 +65,7 @@ pub fn run(args: &CsmapArgs) -> Result<(), CliError> {
         points,
         super::dofs(&model),
         args.count,
+        args.common.json || !args.common.quiet,
     )
     .check()?;
     let options = CriticalSpeedMapOptions {

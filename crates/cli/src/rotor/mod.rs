@@ -100,7 +100,9 @@ pub fn run(command: &RotorCommand) -> Result<(), CliError> {
 
 /// Loads and validates a rotor model file (errors carry the file, line and key).
 pub fn load(path: &Path) -> Result<RotorModel, CliError> {
-    Ok(load_rotor_model(path)?)
+    let model = load_rotor_model(path)?;
+    crate::output::check_read_files()?;
+    Ok(model)
 }
 
 /// rad/s to rpm.

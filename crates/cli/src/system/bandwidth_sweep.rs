@@ -40,14 +40,6 @@ pub fn run(args: &BandwidthSweepArgs) -> Result<(), CliError> {
     }
     // Checks the loop exists (and assembles) before the sweep.
     let cl = super::closed_loop(&model, model.speed)?;
-    crate::limits::dense_sweep(
-        format!("--pole {:?} ({points} points)", args.pole),
-        "the bandwidth sweep",
-        points,
-        cl.system.states(),
-        2 * args.modes,
-    )
-    .check()?;
     let structural = model.structural_model(model.speed)?;
     let build = |hz: f64| {
         assemble(
@@ -57,6 +49,27 @@ pub fn run(args: &BandwidthSweepArgs) -> Result<(), CliError> {
             &with_rolloff(&model.controllers, hz)?,
         )
     };
+    // The loop with the roll-off has one root per state (a conjugate pair counts
+    // once): more modes than that cannot be reported.
+    let roots = build(lo)?.system.states();
+    if args.modes > roots {
+        return Err(CliError::argument(
+            format!(
+                "--modes {}: the closed loop with the roll-off pole has {roots} roots",
+                args.modes
+            ),
+            format!("give --modes from 1 to {roots}"),
+        ));
+    }
+    crate::limits::dense_sweep(
+        format!("--pole {:?} ({points} points)", args.pole),
+        "the bandwidth sweep",
+        points,
+        cl.system.states(),
+        2 * args.modes,
+        args.common.json || !args.common.quiet,
+    )
+    .check()?;
     let options = BandwidthSweepOptions {
         pole_min_hz: lo,
         pole_max_hz: hi,
@@ -67,7 +80,10 @@ pub fn run(args: &BandwidthSweepArgs) -> Result<(), CliError> {
     let sweep = bandwidth_sweep(build, &options)?;
     let name = model.display_name();
     let poles: Vec<f64> = sweep.points.iter().map(|p| p.pole_hz).collect();
-    let curves: Vec<(String, Vec<f64>)> = (0..args.modes)
+    // A complex pair is one root: a point may have fewer than --modes roots, and a
+    // curve only exists up to the most roots any point has.
+    let reported = sweep.points.iter().map(|p| p.leading.len()).max().unwrap_or(0);
+    let curves: Vec<(String, Vec<f64>)> = (0..args.modes.min(reported))
         .map(|k| {
             (
                 format!("root {} (by real part)", k + 1),

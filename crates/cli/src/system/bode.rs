@@ -74,8 +74,13 @@ pub fn run(args: &SystemBodeArgs) -> Result<(), CliError> {
     let speed = super::speed(&model, &args.speed)?;
     let cl = super::closed_loop(&model, speed)?;
     let sys = cl.channel(&args.input, &args.output)?;
-    crate::limits::frequency_sweep(args.points, 1, sys.states()).check()?;
+    let printed = args.common.json || !args.common.quiet;
+    let channels = 1;
+    crate::limits::frequency_sweep(args.points, channels, sys.states(), printed).check()?;
     let omega = frequencies(&args.from, &args.to, args.points, &sys)?;
+    // The grid has points added around lightly damped poles: its real size counts.
+    crate::limits::frequency_grid(args.points, omega.len(), channels, sys.states(), printed)
+        .check()?;
     let response = frequency_response(&sys, &omega, &FrequencyOptions::default())?;
     let data = bode(&response, sys.names());
     let name = model.display_name();

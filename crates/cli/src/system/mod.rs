@@ -68,7 +68,8 @@ pub struct BandwidthSweepArgs {
     /// numbers are Hz, e.g. "1 kHz..100 kHz".
     #[arg(long)]
     pub pole: String,
-    /// Number of least-stable roots reported per point.
+    /// Number of least-stable roots reported per point (a conjugate pair is one
+    /// root): from 1 to the number of closed-loop roots with the roll-off pole.
     #[arg(long, default_value_t = 4)]
     pub modes: usize,
     /// Write the real parts of the leading roots (SVG) to this file.
@@ -116,7 +117,8 @@ pub struct SystemBodeArgs {
     #[arg(long)]
     pub to: Option<String>,
     /// Number of log-spaced frequencies of the base grid; points are added near
-    /// lightly damped resonances so their peaks are resolved.
+    /// lightly damped resonances so their peaks are resolved. The printed result (table
+    /// or --json) is at most 32 MiB, about 400000 frequencies, unless --no-limits.
     #[arg(long, default_value_t = 400)]
     pub points: usize,
     /// Write the Bode diagram (SVG) to this file.

@@ -61,14 +61,30 @@ pub fn run(args: &UnbalanceArgs) -> Result<(), CliError> {
     } else {
         2 * model.unbalances.len()
     };
-    crate::limits::dense_sweep(
-        format!("--speeds {:?} ({n} speeds)", args.speeds),
-        "the unbalance response",
-        n,
-        crate::rotor::dofs(&model),
-        2 * outputs,
-    )
-    .check()?;
+    let printed = args.common.json || !args.common.quiet;
+    let demand = |speeds: usize, option: String| {
+        crate::limits::dense_sweep(
+            option,
+            "the unbalance response",
+            speeds,
+            crate::rotor::dofs(&model),
+            2 * outputs,
+            printed,
+        )
+        .check()
+    };
+    demand(n, format!("--speeds {:?} ({n} speeds)", args.speeds))?;
+    // The speeds added around lightly damped modes (at most 30 per mode) count too.
+    let refined = |speeds: &[f64]| {
+        demand(
+            speeds.len(),
+            format!(
+                "--speeds {:?} ({n} speeds, {} with the points added at resonances)",
+                args.speeds,
+                speeds.len()
+            ),
+        )
+    };
     // The n evenly spaced speeds, plus points around every lightly damped mode in the
     // range (the closed loop's at the file's speed, or the bare rotor's at mid-range),
     // so that resonance peaks are resolved.
@@ -95,6 +111,7 @@ pub fn run(args: &UnbalanceArgs) -> Result<(), CliError> {
             return Err(super::unstable("unbalance response", &model, model.speed));
         }
         let speeds = refine_grid(&even, &continuous_poles(&cl.system)?);
+        refined(&speeds)?;
         closed_loop_unbalance_response(
             &structural,
             &cl,
@@ -122,6 +139,7 @@ pub fn run(args: &UnbalanceArgs) -> Result<(), CliError> {
         .map(|m| m.modes.iter().map(|m| m.eigenvalue).collect())
         .unwrap_or_default();
         let speeds = refine_grid(&even, &poles);
+        refined(&speeds)?;
         unbalance_response(&model.rotor, &model.unbalances, &speeds, &probes)?
     };
     let speeds = &response.speeds;
