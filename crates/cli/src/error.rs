@@ -229,9 +229,14 @@ impl CroppedSource {
         line_count: usize,
     ) -> Box<dyn miette::SpanContents<'a> + 'a> {
         let mut c = match &self.name {
-            Some(name) => {
-                miette::MietteSpanContents::new_named(name.clone(), data, span, line, column, line_count)
-            }
+            Some(name) => miette::MietteSpanContents::new_named(
+                name.clone(),
+                data,
+                span,
+                line,
+                column,
+                line_count,
+            ),
             None => miette::MietteSpanContents::new(data, span, line, column, line_count),
         };
         if let Some(language) = &self.language {
@@ -293,7 +298,10 @@ impl miette::SourceCode for CroppedSource {
         after: usize,
     ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
         let full = self.text.as_bytes().read_span(span, before, after)?;
-        let long = full.data().split(|&b| b == b'\n').any(|l| l.len() > LONG_LINE);
+        let long = full
+            .data()
+            .split(|&b| b == b'\n')
+            .any(|l| l.len() > LONG_LINE);
         if !long {
             return Ok(self.contents(
                 full.data(),

@@ -392,7 +392,13 @@ pub const PRINTED_NUMBER: f64 = 30.0;
 /// frequency, then magnitude and phase per channel, on stdout when `printed`), and
 /// the O(n^2) per point of the Hessenberg method.
 pub fn frequency_sweep(points: usize, channels: usize, states: usize, printed: bool) -> Demand {
-    sweep_demand(format!("--points {points}"), points, channels, states, printed)
+    sweep_demand(
+        format!("--points {points}"),
+        points,
+        channels,
+        states,
+        printed,
+    )
 }
 
 /// [`frequency_sweep`] on the actual grid: `--points points` refined to `grid`
@@ -617,7 +623,9 @@ mod tests {
         frequency_sweep(10_000_000, 1, 2, false)
             .check_against(limits)
             .unwrap();
-        frequency_sweep(400, 1, 2, true).check_against(limits).unwrap();
+        frequency_sweep(400, 1, 2, true)
+            .check_against(limits)
+            .unwrap();
         let off = Limits {
             max_memory: None,
             from_address_space: false,
@@ -657,7 +665,10 @@ mod tests {
     #[test]
     fn the_default_memory_cap_is_half_a_lower_address_space_limit() {
         assert_eq!(default_max_memory(None), (DEFAULT_MAX_MEMORY, false));
-        assert_eq!(default_max_memory(Some(u64::MAX)), (DEFAULT_MAX_MEMORY, false));
+        assert_eq!(
+            default_max_memory(Some(u64::MAX)),
+            (DEFAULT_MAX_MEMORY, false)
+        );
         assert_eq!(default_max_memory(Some(2 << 30)), (1 << 30, true));
         let limits = Limits {
             max_memory: Some(1 << 30),

@@ -233,6 +233,12 @@ fn max_memory_is_one_global_flag_with_units() {
     // The default 400 points fit the default cap, not a 1 KiB one; the flag goes
     // before or after the subcommand.
     let err = refused(&["--max-memory", "1 KiB", "lti", "bode", &lti("modes.toml")]);
+    // miette wraps the message: compare it with the frame and line breaks removed.
+    let err = err
+        .replace('│', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
     assert!(err.contains("1 KiB limit"), "{err}");
     let out = ambkit(&[
         "lti",

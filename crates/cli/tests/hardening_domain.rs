@@ -60,12 +60,15 @@ fn flat(text: &str) -> String {
 }
 
 /// Item 1: a one-segment shaft of a million elements (a 4 000 004-DOF dense
-/// problem, 448 TB) is refused with the estimate and the limit, exit 2, in
-/// bounded memory; 5000 elements (the 6.2 GB case) likewise.
+/// problem, 448 TB) is refused as the model file is read: the element count is
+/// bounded (at most 100 000, named with the field and line). 5000 elements (the
+/// 6.2 GB case, within the bound) is refused by the dense check with the estimate
+/// and the limit, exit 2, in bounded memory: the limit is the CLI's 4 GiB memory cap
+/// (4.29 GB), which the CLI hands to the domain crates' dense checks.
 #[test]
 fn issue_11_huge_rotor_is_refused_with_the_memory_estimate() {
     let dir = tempfile::tempdir().unwrap();
-    for (elements, size) in [(1_000_000, "448 TB"), (5000, "GB")] {
+    let shaft = |elements: usize| {
         std::fs::write(
             dir.path().join("shaft.toml"),
             format!(
@@ -73,15 +76,22 @@ fn issue_11_huge_rotor_is_refused_with_the_memory_estimate() {
             ),
         )
         .unwrap();
-        let text = flat(&fails_in(dir.path(), &["rotor", "modes", "shaft.toml"], 2));
-        assert!(text.contains("would need about"), "{text}");
-        assert!(text.contains(size), "{text}");
-        assert!(text.contains("8.59 GB"), "{text}");
-        assert!(
-            text.contains(&format!("{elements} shaft elements")),
-            "{text}"
-        );
-    }
+        flat(&fails_in(dir.path(), &["rotor", "modes", "shaft.toml"], 2))
+    };
+    let text = shaft(1_000_000);
+    assert!(
+        text.contains("rotor.shaft[0].elements")
+            && text.contains("out of range")
+            && text.contains("from 1 to 100000")
+            && text.contains("shaft.toml:3"),
+        "{text}"
+    );
+    let text = shaft(5000);
+    assert!(text.contains("would need about"), "{text}");
+    assert!(text.contains("11.2 GB"), "{text}");
+    assert!(text.contains("4.29 GB"), "{text}");
+    assert!(text.contains("5000 shaft elements"), "{text}");
+    assert!(text.contains("--max-memory"), "{text}");
 }
 
 /// Item 1: `rotor campbell --count` beyond the modes the rotor has is a clear
@@ -128,7 +138,8 @@ fn issue_11_campbell_count_beyond_the_modes_is_an_error() {
 }
 
 /// Item 1: `lti eig` on a transfer function with 200 002 denominator
-/// coefficients is refused (order 200 001: 320 GB), not an allocation panic.
+/// coefficients is refused before its state-space form is built (200 001 dense
+/// states: the matrices alone are over a TiB), not an allocation panic.
 #[test]
 fn issue_11_huge_transfer_function_is_refused() {
     let dir = tempfile::tempdir().unwrap();
@@ -140,7 +151,7 @@ fn issue_11_huge_transfer_function_is_refused() {
     .unwrap();
     let text = flat(&fails_in(dir.path(), &["lti", "eig", "tf.toml"], 2));
     assert!(
-        text.contains("order 200001") && text.contains("320 GB"),
+        text.contains("200001 states") && text.contains("TiB") && text.contains("4 GiB limit"),
         "{text}"
     );
 }

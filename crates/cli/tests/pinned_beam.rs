@@ -59,14 +59,17 @@ fn sec_8_15_1_table_8_1_poles_zeros_json() {
             assert!((x - y).abs() <= 1e-6 * y, "{x} vs {y}");
         }
     }
-    // the double pole of the rigid pivot mode at the origin
-    let origin = v["poles"]
+    // the rigid pivot mode: its double pole at the origin, listed once like every other
+    // mode (one row per pair), exactly 0 with undefined damping
+    let origin: Vec<&Value> = v["poles"]
         .as_array()
         .unwrap()
         .iter()
         .filter(|r| f(&r["hz"]) <= 1e-2)
-        .count();
-    assert_eq!(origin, 2);
+        .collect();
+    assert_eq!(origin.len(), 1, "{origin:?}");
+    assert_eq!((f(&origin[0]["re"]), f(&origin[0]["im"])), (0.0, 0.0));
+    assert!(origin[0]["damping"].is_null());
 }
 
 /// The real closed-loop roots of a model's `system stability --json`, one per plane.

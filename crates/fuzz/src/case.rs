@@ -7,7 +7,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::examples::{Example, Examples};
 use crate::mutate::{self, Mutation};
-use crate::spec::{COMMANDS, CommandSpec, FileArg, ModelKind, ValueKind};
+use crate::spec::{COMMANDS, CommandSpec, FileArg, GLOBAL_OPTIONS, ModelKind, ValueKind};
 use crate::values::{self, Profile, Setup, Value};
 
 /// How the FILE argument is given.
@@ -238,6 +238,13 @@ pub fn generate(examples: &Examples, seed: u64, index: u64, profile: Profile) ->
         args.push(make_arg(
             &mut rng, o.name, &o.kind, example, model_name, profile, clean,
         ));
+    }
+    for o in GLOBAL_OPTIONS {
+        if rng.random_bool(0.05) {
+            args.push(make_arg(
+                &mut rng, o.name, &o.kind, example, model_name, profile, clean,
+            ));
+        }
     }
     // --exact with its default 8x5x12 quadrature is valid but slow for the CI sample.
     if profile == Profile::Quick

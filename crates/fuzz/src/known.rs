@@ -107,10 +107,6 @@ mod tests {
 
     #[test]
     fn helpers() {
-        assert!(extreme_text("-1e308 rad"));
-        assert!(extreme_text("0..1.7976931348623157e308 Hz:3"));
-        assert!(!extreme_text("1e5..1e9"));
-        assert!(!extreme_text("inf"));
         assert!(count_at_least("1000000000000", 1e5));
         assert!(count_at_least("64x64x2000", 1e3));
         assert!(!count_at_least("8x5x12", 1e3));

@@ -154,6 +154,8 @@ pub enum ValueKind {
     OutDir,
     /// An input CSV of points (`field --points`).
     PointsFile,
+    /// A memory size ("8 GiB", "500 MB"; the global `--max-memory`).
+    Size,
 }
 
 /// Items of a comma-separated list option.
@@ -391,6 +393,7 @@ pub const COMMANDS: &[CommandSpec] = &[
         &[
             quick("--directions", count(1, 720, 12)),
             opt("--mode", ValueKind::Enum(&["current-law", "limiting"])),
+            opt("--coils", ValueKind::Enum(&["independent", "horseshoe"])),
             opt(
                 "--saturation",
                 ValueKind::Quantity {
@@ -414,6 +417,7 @@ pub const COMMANDS: &[CommandSpec] = &[
         3,
     ),
     cmd(&["design", "size"], DESIGN, &[], 10),
+    cmd(&["design", "coils"], DESIGN, &[], 4),
     cmd(
         &["design", "search"],
         DESIGN,
@@ -612,6 +616,15 @@ pub const COMMANDS: &[CommandSpec] = &[
     ),
 ];
 
+/// The global options every subcommand takes (after its own), generated now and
+/// then on any command.
+pub const GLOBAL_OPTIONS: &[OptSpec] = &[opt("--max-memory", ValueKind::Size)];
+
+/// Global options the generator never gives: `--no-limits` lifts every size cap, so
+/// a random size with it may run (by design) as long as it costs; its parsing and
+/// its effect are covered by the CLI's tests.
+pub const UNGENERATED_OPTIONS: &[&str] = &["--no-limits"];
+
 /// The command spec named `name` ("lti bode").
 pub fn command(name: &str) -> Option<&'static CommandSpec> {
     COMMANDS.iter().find(|c| c.name() == name)
@@ -624,6 +637,8 @@ pub fn known_options(spec: &CommandSpec) -> Vec<&'static str> {
     if spec.json {
         v.push("--json");
     }
+    v.extend(GLOBAL_OPTIONS.iter().map(|o| o.name));
+    v.extend(UNGENERATED_OPTIONS);
     v.push("--help");
     v.push("--version");
     v

@@ -596,6 +596,36 @@ fn out_dir(rng: &mut Xoshiro256PlusPlus, model: &str) -> Value {
     }
 }
 
+/// A `--max-memory` size: mostly valid (from a few bytes, which refuses nearly
+/// everything, to far more than the machine has), sometimes malformed.
+fn size_value(rng: &mut Xoshiro256PlusPlus) -> String {
+    match rng.random_range(0..10) {
+        0..=5 => {
+            let unit = pick(
+                rng,
+                &["B", "kB", "KiB", "MB", "MiB", "GB", "GiB", "TB", "TiB", ""],
+            );
+            format!("{} {unit}", rand_num(rng, 1.0, 1000.0))
+        }
+        6 => pick(rng, &["1", "0", "1 B", "1e300 GiB", "18446744073709551616"]).to_string(),
+        _ => pick(
+            rng,
+            &[
+                "",
+                "-1 GB",
+                "abc",
+                "4 parsecs",
+                "NaN GiB",
+                "inf",
+                "1.5.2 MB",
+                "8GiB",
+                " 8 gib ",
+            ],
+        )
+        .to_string(),
+    }
+}
+
 /// A sensible value (for the clean cases that reach deep into the analyses), or
 /// `None` where the ordinary generator is sensible enough.
 fn valid_value(rng: &mut Xoshiro256PlusPlus, kind: &ValueKind, profile: Profile) -> Option<Value> {
@@ -669,6 +699,7 @@ fn valid_value(rng: &mut Xoshiro256PlusPlus, kind: &ValueKind, profile: Profile)
         ),
         ValueKind::OutFile(ext) => format!("out.{ext}"),
         ValueKind::OutDir => "report".to_string(),
+        ValueKind::Size => pick(rng, &["8 GiB", "4 GiB", "1 GiB", "500 MB", "16 GB"]).to_string(),
         ValueKind::PointsFile => {
             let rows = rng.random_range(1..10);
             let body: String = (0..rows)
@@ -782,6 +813,7 @@ pub fn value(
         }
         ValueKind::OutFile(ext) => out_path(rng, ext, model_name, side),
         ValueKind::OutDir => out_dir(rng, model_name),
+        ValueKind::Size => Value::plain(size_value(rng)),
         ValueKind::PointsFile => match rng.random_range(0..20) {
             0 => Value::plain("missing.csv"),
             1 => Value::plain(model_name),

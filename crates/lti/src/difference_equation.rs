@@ -164,7 +164,10 @@ impl TustinPolynomials {
             "the recursion's output coefficients (overflowed)",
             &output_coeffs,
         )?;
-        check_finite_slice("the recursion's input coefficients (overflowed)", &input_coeffs)?;
+        check_finite_slice(
+            "the recursion's input coefficients (overflowed)",
+            &input_coeffs,
+        )?;
         Ok(DifferenceEquation {
             output_coeffs,
             input_coeffs,

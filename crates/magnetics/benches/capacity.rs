@@ -1,9 +1,9 @@
 //! Polar load capacity (spec 2.12): 360 directions of a 16-pole stator with its
 //! current selection law (bias fixed: two free flux directions, pruned face
-//! enumeration), 360 directions of the limiting capacity of symmetric stators with
-//! free coils (where the separable dual is tight, 4m poles, and where branch and bound
-//! must close the gap, 5, 9, 10, 14, 18 and 20 poles) and with horseshoe-paired coils
-//! (12 and 20 legs), and 36 directions of the eight-pole limiting capacity (the
+//! enumeration), 360 directions of the limiting capacity of every symmetric stator of
+//! 3 to 20 poles with free coils (the separable dual is tight for 4m poles; branch and
+//! bound closes the gap for the others) and of every even one with horseshoe-paired
+//! coils, and 36 directions of the eight-pole limiting capacity (the
 //! exhaustive enumeration of its 6305 faces is the reference,
 //! `CapacityMethod::Enumeration`). Every run is certified (`unproven == 0`).
 #![allow(missing_docs, clippy::unwrap_used, reason = "benchmark")]
@@ -48,15 +48,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     let lim = CapacityOptions::new(CapacityMode::Limiting, 1.2);
-    g.bench_function("polar_360_16_pole_limiting", |b| {
-        b.iter(|| {
-            CapacityProblem::new(&net16, None, &lim)
-                .unwrap()
-                .polar(360)
-                .unwrap()
-        })
-    });
-    for n in [5usize, 9, 10, 12, 14, 18, 20] {
+    for n in 3usize..=20 {
         let (net, _) = stator(n);
         let certified = CapacityProblem::new(&net, None, &lim)
             .unwrap()
@@ -72,10 +64,15 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
-    for n in [12usize, 20] {
+    for n in (4usize..=20).step_by(2) {
         let (net, _) = stator(n);
         let mut hs = lim.clone();
         hs.coil_coupling = Some(horseshoe_pairs(n).unwrap());
+        let certified = CapacityProblem::new(&net, None, &hs)
+            .unwrap()
+            .polar(360)
+            .unwrap();
+        assert_eq!(certified.unproven, 0, "{n} legs, horseshoe");
         g.bench_function(format!("polar_360_{n}_leg_horseshoe"), |b| {
             b.iter(|| {
                 CapacityProblem::new(&net, None, &hs)

@@ -209,7 +209,12 @@ fn random_stator(n: usize, seed: u64) -> (MagneticNetwork, Vec<f64>) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    // A fixed seed: CI runs the same 32 stators every time.
+    #![proptest_config(ProptestConfig {
+        cases: 32,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x1212),
+        ..ProptestConfig::default()
+    })]
     /// Acceptance (issue 12): random stators of 3 to 20 poles (random angles, areas, gaps
     /// and turns; limiting with free or horseshoe-paired coils, or a current law with or
     /// without a fixed bias). Every direction is certified; up to 6 poles (free coils,
@@ -262,7 +267,7 @@ proptest! {
             let r = reference.as_ref().map(|p| p.direction(theta));
             match (&d, &r) {
                 (Ok(d), _) => {
-                    assert_certified(d, n, &format!("n {n} kind {kind} at {deg:.2}"));
+                    assert_certified(d, n, &format!("n {n} seed {seed} kind {kind} fixed {fixed:?} at {deg:.2}"));
                     // The default method is never below the exhaustive optimum. Above it
                     // means the reference missed a pattern: the default's own pattern is
                     // verified feasible and aligned by `assert_certified` (reachable by
@@ -320,4 +325,46 @@ fn polar_symmetry_images_equal_direct_solves() {
     let (net, _) = random_stator(8, 3);
     let polar = limiting(&net, false).polar(8).unwrap();
     assert_eq!((polar.symmetry_order, polar.solved), (1, 8));
+}
+
+/// Regression (issue 12): a current law of three random controls on a random 18-pole
+/// stator. Branch and bound splits the control box down to boxes whose perpendicular
+/// force cannot vanish; the interior-point method cannot make such a node feasible, and
+/// its bound at the final multipliers stays high. The multipliers' rays (here `λ` alone)
+/// close those nodes with a valid bound: without them 213 nodes ended unproven with a
+/// gap of 91 N; with them the search closes, and the capacity is the enumeration's.
+#[test]
+fn sec_2_12_1_regression_current_law_infeasible_nodes_closed_by_dual_rays() {
+    let n = 18;
+    for (seed, deg) in [
+        (956_565_u64, 227.52_f64),
+        (971_755, 141.76),
+        (956_572, 166.40),
+    ] {
+        let (net, _) = random_stator(n, seed);
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x5eed);
+        let rows: Vec<Vec<f64>> = (0..n)
+            .map(|_| (0..3).map(|_| rng.random_range(-1.0..1.0)).collect())
+            .collect();
+        let sel = CurrentSelection::from_rows(&rows, &["a", "b", "c"]).unwrap();
+        let mut opts = CapacityOptions::new(CapacityMode::CurrentLaw, BSAT);
+        opts.fixed_controls.push((2, -0.024_541_109_395_874_87));
+        let d = CapacityProblem::new(&net, Some(&sel), &opts)
+            .unwrap()
+            .direction(deg.to_radians())
+            .unwrap();
+        assert_certified(&d, n, &format!("seed {seed} at {deg}"));
+        opts.method = CapacityMethod::Enumeration;
+        opts.max_faces = 20_000;
+        let r = CapacityProblem::new(&net, Some(&sel), &opts)
+            .unwrap()
+            .direction(deg.to_radians())
+            .unwrap();
+        assert!(
+            d.capacity >= r.capacity - 1e-9 * n as f64 * unit(),
+            "seed {seed}: {} below the enumeration's {}",
+            d.capacity,
+            r.capacity
+        );
+    }
 }

@@ -387,12 +387,19 @@ fn assert_feasible(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(40))]
+    // A fixed seed: CI runs the same 40 stators every time (PROPTEST_CASES raises the
+    // count locally).
+    #![proptest_config(ProptestConfig {
+        cases: 40,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x2121),
+        ..ProptestConfig::default()
+    })]
     /// Acceptance (spec 2.12, 2.12.1): on random stators of 3 to 8 poles (random pole
     /// angles, areas and gaps; limiting mode with free or horseshoe-paired coils, or a
     /// current law with or without a fixed control; optional external load), the default
     /// method agrees with the exhaustive enumeration to 1e-6 unit in every direction
-    /// (40 stators × 25 directions = 1000 directions), the fast-only method never exceeds
+    /// (40 stators × 25 directions = 1000 directions; under a current law it may exceed a
+    /// reference that missed a verified pattern), the fast-only method never exceeds
     /// it and equals it wherever it claims optimality, and every returned pattern is
     /// feasible ([`assert_feasible`]; flux conservation `|Σ A_i B_i| <= 1e-9 A_g T` in
     /// limiting mode, where
@@ -466,8 +473,12 @@ proptest! {
             let f = fast.as_ref().map(|p| p.direction(theta));
             match (&r, &a) {
                 (Ok(r), Ok(a)) => {
+                    // Equal in limiting mode; under a current law the default is never
+                    // below the reference (above it only where the enumeration misses a
+                    // verified pattern, see below).
                     prop_assert!(
-                        (a.capacity - r.capacity).abs() <= 1e-6 * unit(),
+                        a.capacity >= r.capacity - 1e-6 * unit()
+                            && (!limiting_mode || a.capacity <= r.capacity + 1e-6 * unit()),
                         "{deg} deg: default {} vs enumeration {} ({:?})",
                         a.capacity / unit(), r.capacity / unit(), a.certificate
                     );
@@ -479,16 +490,29 @@ proptest! {
                     }
                 }
                 (Err(_), Err(_)) => {}
+                // The reference found no aligned pattern where the default did: the
+                // default's pattern is verified feasible (box, alignment, flux), so the
+                // enumeration missed it (degenerate current-law directions, see
+                // `capacity_certified.rs`).
+                (Err(_), Ok(a)) => {
+                    prop_assert!(!limiting_mode, "{deg} deg: the enumeration failed in limiting mode");
+                    assert_feasible(a, theta)?;
+                    if limiting_mode {
+                        prop_assert!(conserved(a), "flux conservation");
+                    }
+                }
                 _ => prop_assert!(false, "{deg} deg: default {a:?} vs enumeration {r:?}"),
             }
-            if let (Some(Ok(f)), Ok(r)) = (&f, &r) {
+            // The fast-only method against the certified default (which is never below
+            // the reference, above): never above it, equal where it claims optimality.
+            if let (Some(Ok(f)), Ok(a)) = (&f, &a) {
                 assert_feasible(f, theta)?;
                 if limiting_mode {
                     prop_assert!(conserved(f), "flux conservation (fast)");
                 }
-                prop_assert!(f.capacity <= r.capacity + 1e-6 * unit());
+                prop_assert!(f.capacity <= a.capacity + 1e-6 * unit());
                 if f.certificate != Certificate::Unproven {
-                    prop_assert!((f.capacity - r.capacity).abs() <= 1e-6 * unit());
+                    prop_assert!((f.capacity - a.capacity).abs() <= 1e-6 * unit());
                 }
             }
         }
@@ -688,4 +712,40 @@ fn sec_2_12_1_regression_eight_pole_horseshoe_seed_170642() {
         a.bound / unit(),
         r.capacity / unit()
     );
+}
+
+/// Regression (found by the cross-check above): a 4-pole random current law with three
+/// free controls and an external load at 263.67°, where the branch and bound once closed
+/// a node whose relaxation had not converged to feasibility, pruning the optimum
+/// (0.49568 certified against the enumeration's feasible 0.49917 unit).
+#[test]
+fn sec_2_12_1_regression_four_pole_current_law_unconverged_relaxation() {
+    use ambkit_magnetics::CurrentSelection;
+    use ambkit_magnetics::capacity::CapacityMethod;
+    use rand::{Rng, SeedableRng};
+    let seed = 904344;
+    let (net, _) = random_stator(4, seed);
+    let mut opts = CapacityOptions::new(CapacityMode::CurrentLaw, BSAT);
+    opts.external_load = [-0.16300024817585532 * unit(), -0.20452163520197827 * unit()];
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x5eed);
+    let rows: Vec<Vec<f64>> = (0..4)
+        .map(|_| (0..3).map(|_| rng.random_range(-1.0..1.0)).collect())
+        .collect();
+    let sel = CurrentSelection::from_rows(&rows, &["a", "b", "c"]).unwrap();
+    let default = CapacityProblem::new(&net, Some(&sel), &opts).unwrap();
+    opts.method = CapacityMethod::Enumeration;
+    let reference = CapacityProblem::new(&net, Some(&sel), &opts).unwrap();
+    let theta = 263.6675494044802_f64.to_radians();
+    let a = default.direction(theta).unwrap();
+    let r = reference.direction(theta).unwrap();
+    assert_feasible(&a, theta).unwrap();
+    assert_feasible(&r, theta).unwrap();
+    assert!(
+        (a.capacity - r.capacity).abs() <= 1e-6 * unit(),
+        "default {} ({:?}) vs enumeration {}",
+        a.capacity / unit(),
+        a.certificate,
+        r.capacity / unit()
+    );
+    assert!((a.capacity / unit() - 0.49917478312).abs() <= 1e-9);
 }

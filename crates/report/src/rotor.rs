@@ -456,9 +456,11 @@ pub fn sweep_table(
         .number_format(NumberFormat::significant(5));
     for (i, p) in parameter.iter().enumerate() {
         let mut row = vec![Cell::from(*p)];
-        row.extend(curves.iter().map(|(_, v)| {
-            Cell::from(v.get(i).copied().filter(|x| x.is_finite()))
-        }));
+        row.extend(
+            curves
+                .iter()
+                .map(|(_, v)| Cell::from(v.get(i).copied().filter(|x| x.is_finite()))),
+        );
         table.push_row(row)?;
     }
     Ok(table)

@@ -208,17 +208,27 @@ fn zero_modes_requested_is_an_error() {
     ));
 }
 
-/// Issue 11, item 1: a rotor whose dense matrices cannot be allocated (a million
-/// shaft elements: 4 000 004 DOFs, some 450 TB for the planar eigenproblem) is
-/// refused by every dense analysis with the estimate and the limit, before
-/// anything is allocated; a small rotor is not affected.
+/// Issue 11, item 1: a million shaft elements (4 000 004 DOFs) is refused when the
+/// rotor is built (at most `MAX_SHAFT_ELEMENTS`, so the element list itself stays
+/// bounded); a rotor of that many elements (400 004 DOFs, some 1.3 TB for the dense
+/// planar eigenproblem) is refused by every dense analysis with the estimate and the
+/// limit, before anything is allocated; a small rotor is not affected.
 #[test]
 fn issue_11_dense_analyses_refuse_sizes_beyond_the_memory_limit() {
-    use ambkit_rotor::{CampbellOptions, PlanarModeOptions, campbell, planar_modes};
-    let n = 1_000_000;
-    let big: Vec<ShaftElement> = (0..n)
-        .map(|_| ShaftElement::new(1e-6, 0.0, 0.05, Material::steel()))
-        .collect();
+    use ambkit_rotor::{
+        CampbellOptions, MAX_SHAFT_ELEMENTS, PlanarModeOptions, campbell, planar_modes,
+    };
+    let element = || ShaftElement::new(1e-6, 0.0, 0.05, Material::steel());
+    let million: Vec<ShaftElement> = (0..1_000_000).map(|_| element()).collect();
+    assert!(matches!(
+        Rotor::new(million, vec![], vec![]),
+        Err(RotorError::TooManyElements {
+            elements: 1_000_000,
+            max: MAX_SHAFT_ELEMENTS
+        })
+    ));
+    let n = MAX_SHAFT_ELEMENTS;
+    let big: Vec<ShaftElement> = (0..n).map(|_| element()).collect();
     let rotor = Rotor::new(big, vec![], vec![]).unwrap();
     let limit = ambkit_lti::memory::MEMORY_LIMIT;
     let check = |e: RotorError| match e {
@@ -248,13 +258,11 @@ fn issue_11_dense_analyses_refuse_sizes_beyond_the_memory_limit() {
     )
     .unwrap_err();
     check(err);
-    // Shift-invert is banded, but its Krylov basis of 8e6 x 160 still exceeds the limit.
-    check(damped_modes(&rotor, 0.0, &DampedModeOptions::default()).unwrap_err());
     let text = planar_modes(&rotor, &PlanarModeOptions::default())
         .unwrap_err()
         .to_string();
     assert!(
-        text.contains("8.59 GB") && text.contains("1000000 shaft elements"),
+        text.contains("8.59 GB") && text.contains("100000 shaft elements"),
         "{text}"
     );
     // Campbell: the count beyond the modes is named before any solve.

@@ -754,8 +754,15 @@ fn spec_8_15_1_table_8_1_book_beam_poles_and_zeros_pinned() {
     .unwrap();
     let (origin, rest): (Vec<&PoleZeroRow>, Vec<&PoleZeroRow>) =
         t.rows.iter().partition(|r| r.hz < 1e-2);
-    assert_eq!(origin.len(), 2, "{origin:?}");
-    assert!(origin.iter().all(|r| r.kind == Pole));
+    // The rigid pivot mode's double pole at the origin is one row, like every other
+    // mode: the table has Table 8.1's 11 rows (6 poles, 5 zeros).
+    assert_eq!(origin.len(), 1, "{origin:?}");
+    assert!(
+        origin
+            .iter()
+            .all(|r| r.kind == Pole && r.damping_percent.is_none())
+    );
+    assert_eq!(t.rows.len(), 11);
     let want = [
         (Pole, 305.033349, 0.500000),
         (Zero, 313.662168, 0.515722),

@@ -242,12 +242,8 @@ pub fn run(args: &LgmssModelArgs) -> Result<(), CliError> {
             .axial
             .saturating_mul(nodes.radial)
             .saturating_mul(nodes.azimuthal);
-        crate::limits::volume_quadrature(
-            &args.quadrature,
-            count,
-            model.suspension.array().len(),
-        )
-        .check()?;
+        crate::limits::volume_quadrature(&args.quadrature, count, model.suspension.array().len())
+            .check()?;
         Some(ExactModel::new(
             &model.suspension,
             yaw,

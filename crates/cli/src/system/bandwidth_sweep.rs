@@ -82,7 +82,12 @@ pub fn run(args: &BandwidthSweepArgs) -> Result<(), CliError> {
     let poles: Vec<f64> = sweep.points.iter().map(|p| p.pole_hz).collect();
     // A complex pair is one root: a point may have fewer than --modes roots, and a
     // curve only exists up to the most roots any point has.
-    let reported = sweep.points.iter().map(|p| p.leading.len()).max().unwrap_or(0);
+    let reported = sweep
+        .points
+        .iter()
+        .map(|p| p.leading.len())
+        .max()
+        .unwrap_or(0);
     let curves: Vec<(String, Vec<f64>)> = (0..args.modes.min(reported))
         .map(|k| {
             (

@@ -32,9 +32,6 @@ use crate::error::Result;
 /// of the force scale (largest branch weight times the number of branches).
 pub(super) const CERTIFICATE_TOL: f64 = 1e-9;
 
-/// Equality violation (scaled) above which a relaxation is infeasible.
-const INFEASIBLE: f64 = 1e-7;
-
 /// Smallest interval the search splits (in block units).
 const MIN_SPLIT: f64 = 1e-9;
 
@@ -139,7 +136,10 @@ impl Tree<'_> {
             &mut self.ws,
         );
         *bound_out = relaxed.bound;
-        if relaxed.bound <= cutoff || relaxed.violation > INFEASIBLE {
+        // Only the bound closes a node: a relaxation the interior point method did not
+        // bring to feasibility is not thereby proven infeasible (its multipliers' rays,
+        // followed by `relax`, bring the bound of an infeasible node below any cutoff).
+        if relaxed.bound <= cutoff {
             return None;
         }
         let mut bound = relaxed.bound;

@@ -25,6 +25,13 @@ pub(super) const MIN_WIDTH: f64 = 1e-12;
 /// Equality residual (scaled units) of an iterate counted as feasible.
 const FEASIBLE: f64 = 1e-10;
 
+/// Equality residual (scaled units) above which a relaxation that did not close is
+/// suspected infeasible, and its multipliers' rays are followed.
+const SUSPECT_INFEASIBLE: f64 = 1e-7;
+
+/// Doublings along a multiplier ray (to about 1e15 times the start).
+const RAY_DOUBLINGS: usize = 50;
+
 /// Most interior-point iterations per node.
 const MAX_ITERATIONS: usize = 80;
 
@@ -366,6 +373,9 @@ pub(super) fn relax(
             ws.y[row] += alpha * ws.dy[row];
         }
     }
+    if best.bound >= cutoff && best.violation > SUSPECT_INFEASIBLE {
+        follow_rays(blocks, d, lo, hi, cutoff, ws, &mut best);
+    }
     for blk in &ws.blocks {
         best.zeta[blk.j] = blk.z;
         best.s[blk.j] = blk.s;
@@ -376,4 +386,65 @@ pub(super) fn relax(
         }
     }
     best
+}
+
+/// Lowers `best.bound` along rays of the multipliers, for a node the interior-point
+/// method could not make feasible. Over an infeasible node the dual is unbounded below
+/// along a Farkas ray: the final multipliers scaled up and the final step continued (an
+/// infeasible-start method drifts along the ray), and `λ` alone in either sign, with the
+/// flux multipliers kept or dropped (a node whose perpendicular force cannot vanish:
+/// the typical infeasible node of a current law, a small box of controls). Every value
+/// is the exact dual at some multipliers, so the bound stays valid whatever the rays
+/// are; a feasible node merely keeps its bound.
+fn follow_rays(
+    blocks: &Blocks,
+    d: &Direction,
+    lo: &[f64],
+    hi: &[f64],
+    cutoff: f64,
+    ws: &Workspace,
+    best: &mut Relaxed,
+) {
+    let m = ws.y.len();
+    let kept = best.mu.clone();
+    let (lam0, y, dy) = (best.lam, &ws.y, &ws.dy);
+    let mut mu = vec![0.0; m - 1];
+    for ray in 0..6 {
+        let mut c = 1.0;
+        for _ in 0..RAY_DOUBLINGS {
+            c *= 2.0;
+            let lam = match ray {
+                0 => {
+                    mu.iter_mut().zip(&y[1..]).for_each(|(u, v)| *u = c * v);
+                    c * y[0]
+                }
+                1 => {
+                    for (u, (v, dv)) in mu.iter_mut().zip(y[1..].iter().zip(&dy[1..])) {
+                        *u = v + c * dv;
+                    }
+                    y[0] + c * dy[0]
+                }
+                2 | 3 => {
+                    mu.copy_from_slice(&kept);
+                    lam0 + if ray == 2 { c } else { -c }
+                }
+                _ => {
+                    mu.iter_mut().for_each(|u| *u = 0.0);
+                    if ray == 4 { c } else { -c }
+                }
+            };
+            if !(lam.is_finite() && mu.iter().all(|v| v.is_finite())) {
+                break;
+            }
+            let bound = blocks.dual_value(d, lo, hi, lam, &mu);
+            if bound < best.bound {
+                best.bound = bound;
+                best.lam = lam;
+                best.mu.copy_from_slice(&mu);
+                if bound < cutoff {
+                    return;
+                }
+            }
+        }
+    }
 }

@@ -86,30 +86,48 @@ impl CapacityProblem {
             })
             .collect();
         candidates.sort_by(|&a, &b| grid[a].capacity.total_cmp(&grid[b].capacity));
-        // A minimum that a symmetry of the problem maps onto one already kept is its
-        // image (the capacity round it is the mirror or the rotation of the other's).
-        let mut kept: Vec<usize> = Vec::new();
-        for i in candidates {
-            let image = kept.iter().any(|&k| {
-                self.symmetries.iter().any(|s| {
-                    let d =
-                        (s.preimage(grid[i].direction) - grid[k].direction).rem_euclid(2.0 * PI);
-                    d.min(2.0 * PI - d) <= 1e-11
-                })
-            });
-            if !image {
-                kept.push(i);
-            }
-        }
-        let mut candidates = kept;
-        candidates.truncate(CANDIDATES);
-        let mut best = min.clone();
-        let g = (5.0_f64.sqrt() - 1.0) / 2.0;
-        for i in candidates {
+        // Each minimum is bracketed by its grid neighbours. A minimum whose bracket a
+        // symmetry of the problem maps onto an overlapping one already kept is the same
+        // minimum seen from another image (the capacity round it is the mirror or the
+        // rotation of the other's): the two brackets are merged and refined once. On a
+        // stator whose symmetry does not map the grid onto itself (13 or 17 poles on a
+        // 360-direction grid) the images of one minimum fall between grid points.
+        let bracket = |i: usize| {
             let (ia, ib) = neighbours(i);
             let centre = grid[i].direction;
-            let a0 = if ia == i { centre } else { centre - step };
-            let c0 = if ib == i { centre } else { centre + step };
+            let a = if ia == i { centre } else { centre - step };
+            let c = if ib == i { centre } else { centre + step };
+            (a, c)
+        };
+        let mut kept: Vec<(f64, f64)> = Vec::new();
+        for i in candidates {
+            let (a, c) = bracket(i);
+            let merged = kept.iter_mut().any(|(ka, kc)| {
+                let centre = 0.5 * (*ka + *kc);
+                self.symmetries.iter().any(|s| {
+                    // The image of i's centre, taken round the circle next to `centre`.
+                    let p = s.preimage(grid[i].direction);
+                    let p = centre + (p - centre + PI).rem_euclid(2.0 * PI) - PI;
+                    // A reflection reverses the bracket: its wider half on both sides.
+                    let w = (grid[i].direction - a).max(c - grid[i].direction);
+                    let (pa, pc) = (p - w, p + w);
+                    if pa <= *kc && pc >= *ka {
+                        *ka = ka.min(pa);
+                        *kc = kc.max(pc);
+                        true
+                    } else {
+                        false
+                    }
+                })
+            });
+            if !merged {
+                kept.push((a, c));
+            }
+        }
+        kept.truncate(CANDIDATES);
+        let mut best = min.clone();
+        let g = (5.0_f64.sqrt() - 1.0) / 2.0;
+        for (a0, c0) in kept {
             let (mut a, mut c) = (a0, c0);
             let mut x1 = c - g * (c - a);
             let mut x2 = a + g * (c - a);
