@@ -6,7 +6,10 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DesignError {
     /// A parameter lies outside its physical or modelled range.
-    #[error("{field} = {value} is out of range: expected {valid}")]
+    #[error(
+        "{field} = {} is out of range: expected {valid}",
+        ambkit_magnetics::readable(*value)
+    )]
     InvalidParameter {
         /// Name of the offending field, as it appears in the params struct.
         field: &'static str,

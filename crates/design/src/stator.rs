@@ -275,6 +275,15 @@ pub fn journal_speed(
     let surface_speed = speed * journal_radius;
     let rpm = speed * 60.0 / (2.0 * PI);
     let dn = 2.0 * journal_radius * 1000.0 * rpm;
+    // A finite but absurd speed (1e308 rpm) overflows the DN: refused, not reported
+    // as an infinite DN.
+    if !(surface_speed.is_finite() && dn.is_finite()) {
+        return Err(DesignError::InvalidParameter {
+            field: "speed",
+            value: speed,
+            valid: "a speed whose journal DN (diameter in mm times rpm) is finite",
+        });
+    }
     Ok(JournalSpeed {
         surface_speed,
         dn,

@@ -451,3 +451,15 @@ fn sec_5_4_twelve_pole_horseshoe_variant_meets_the_peak_force() {
     let short = 6500.0 * d.capacity.alpha / independent;
     assert!(close(short, 5827.7, 1.0), "{short}");
 }
+
+/// Issue 11 (fuzz 5d7716eb91b8fc2b): a finite but absurd speed (1.8e308 rpm) whose DN
+/// overflows is refused, not reported as an infinite DN; the worked 5.3 journal is fine.
+#[test]
+fn sec_5_2_journal_speed_that_overflows_is_refused() {
+    let rpm = f64::MAX;
+    let omega = rpm / 60.0 * 2.0 * PI;
+    let e = journal_speed(0.05, omega, 200.0, 2e6).unwrap_err();
+    assert!(e.to_string().contains("DN"), "{e}");
+    let ok = journal_speed(0.05, 8000.0 * 2.0 * PI / 60.0, 200.0, 2e6).unwrap();
+    assert!(ok.dn.is_finite() && ok.surface_speed.is_finite());
+}

@@ -277,3 +277,45 @@ fn peer_generator_reproduces_readme_check_values() {
     let w = common::freqresp_omega();
     assert_eq!((w.len(), w[0], w[1999]), (2000, 0.01, 100.0));
 }
+
+/// Issue 11 (fuzz 551d818665f89922): finite matrices whose response overflows (an input
+/// gain of 1.8e308 into a lightly damped axis) give an error naming the channel and the
+/// frequency with every method, never an inf or NaN value; a large but representable
+/// gain is fine.
+#[test]
+fn an_overflowing_response_is_an_error_not_a_nan() {
+    let a = ambkit_lti::mat_from_rows(&[
+        vec![0.0, 1.0, 0.0],
+        vec![1e6, 0.0, 10.0],
+        vec![0.0, 0.0, -500.0],
+    ])
+    .unwrap();
+    let b = |g: f64| Mat::from_fn(3, 1, |i, _| if i == 2 { g } else { 0.0 });
+    let c = Mat::from_fn(1, 3, |_, j| if j == 0 { 1e20 } else { 0.0 });
+    let omega = [10.0, 100.0, 1000.0];
+    let huge = StateSpace::new(a.clone(), b(f64::MAX), c.clone(), Mat::zeros(1, 1)).unwrap();
+    for method in [
+        FrequencyMethod::Direct,
+        FrequencyMethod::Hessenberg,
+        FrequencyMethod::Modal,
+        FrequencyMethod::Auto,
+    ] {
+        match run(&huge, &omega, method) {
+            Err(LtiError::Invalid(text)) => assert!(
+                text.contains("input 1 to output 1") && text.contains("overflows"),
+                "{text}"
+            ),
+            // Hessenberg's condition estimate overflows first and reports the point
+            // as singular: an error too (its wording is a known imperfection).
+            Err(LtiError::Singular { .. }) if method == FrequencyMethod::Hessenberg => {}
+            other => panic!("{method:?}: {other:?}"),
+        }
+    }
+    let large = StateSpace::new(a, b(1e250), c, Mat::zeros(1, 1)).unwrap();
+    let r = run(&large, &omega, FrequencyMethod::Auto).unwrap();
+    assert!(
+        r.values
+            .iter()
+            .all(|v| v.re.is_finite() && v.im.is_finite())
+    );
+}

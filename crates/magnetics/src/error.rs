@@ -82,8 +82,13 @@ pub enum MagneticsError {
 pub type Result<T, E = MagneticsError> = std::result::Result<T, E>;
 
 /// A value for a message: plain in the usual range, otherwise in exponent form (never
-/// three hundred digits).
-fn readable(value: f64) -> String {
+/// three hundred digits). Shared by the error messages of the crates above this one.
+///
+/// ```
+/// assert_eq!(ambkit_magnetics::readable(0.5), "0.5");
+/// assert_eq!(ambkit_magnetics::readable(1.5e308), "1.5e308");
+/// ```
+pub fn readable(value: f64) -> String {
     let a = value.abs();
     if value == 0.0 || !value.is_finite() || (1e-4..1e9).contains(&a) {
         format!("{value}")

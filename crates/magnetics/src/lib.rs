@@ -27,7 +27,7 @@ pub use current_selection::CurrentSelection;
 pub use equations::{
     BookMatrices, FluxLoop, NetworkEquations, NodeEquation, book_matrices, derive_equations,
 };
-pub use error::{MagneticsError, Result};
+pub use error::{MagneticsError, Result, readable};
 pub use force::{ForceComponent, Wrench, coenergy, wrench, wrench_of};
 pub use inductance::{
     SlewRateLimit, exact_slew_rate, inductance, motional_linkage, slew_rate_limit,

@@ -73,8 +73,9 @@ fn violations(
     }
     if speed.surface_speed > choices.max_surface_speed {
         v.push(format!(
-            "journal surface speed {:.4} m/s above the limit {} m/s",
-            speed.surface_speed, choices.max_surface_speed
+            "journal surface speed {} m/s above the limit {} m/s",
+            ambkit_report::NumberFormat::significant(5).format(speed.surface_speed),
+            choices.max_surface_speed
         ));
     }
     if speed.dn > choices.max_dn {

@@ -163,6 +163,23 @@ pub fn frequency_response(
             }
         }
     };
+    // Finite matrices can still overflow (an entry near 1e308 times a gain): an error
+    // naming the frequency and the channel, never an inf or NaN value.
+    if let Some(at) = values
+        .iter()
+        .position(|v| !(v.re.is_finite() && v.im.is_finite()))
+    {
+        let (outputs, inputs) = (sys.outputs(), sys.inputs());
+        let (k, channel) = (at / (outputs * inputs), at % (outputs * inputs));
+        return Err(LtiError::Invalid(format!(
+            "the frequency response from input {} to output {} at {:e} rad/s overflows \
+             the floating-point range: the model's coefficients span too many orders of \
+             magnitude (rescale the model)",
+            channel % inputs + 1,
+            channel / inputs + 1,
+            omega[k]
+        )));
+    }
     Ok(FrequencyResponse {
         omega: omega.to_vec(),
         outputs: sys.outputs(),
