@@ -66,7 +66,7 @@ pub fn step(sys: &StateSpace, input: usize, options: &ResponseOptions) -> Result
     let grid = Grid::new(sys, options)?;
     let stepper = Stepper::new(sys, grid.ts)?;
     let x0 = vec![0.0; sys.states()];
-    Ok(stepper.run(grid.samples, &x0, options.keep_states, |_, u| {
+    finite(stepper.run(grid.samples, &x0, options.keep_states, |_, u| {
         u.fill(0.0);
         u[input] = 1.0;
     }))
@@ -85,11 +85,11 @@ pub fn impulse(sys: &StateSpace, input: usize, options: &ResponseOptions) -> Res
         Timebase::Continuous => {
             // A Dirac impulse through B sets x(0+) = B e_input; afterwards u = 0.
             let x0: Vec<f64> = (0..sys.states()).map(|i| sys.b()[(i, input)]).collect();
-            Ok(stepper.run(grid.samples, &x0, options.keep_states, |_, u| u.fill(0.0)))
+            finite(stepper.run(grid.samples, &x0, options.keep_states, |_, u| u.fill(0.0)))
         }
         Timebase::Discrete { .. } => {
             let x0 = vec![0.0; sys.states()];
-            Ok(stepper.run(grid.samples, &x0, options.keep_states, |k, u| {
+            finite(stepper.run(grid.samples, &x0, options.keep_states, |k, u| {
                 u.fill(0.0);
                 if k == 0 {
                     u[input] = 1.0;
@@ -408,11 +408,30 @@ fn run_sampled(
         None => vec![0.0; n],
     };
     let stepper = Stepper::new(sys, ts)?;
-    Ok(stepper.run(samples, &x0, options.keep_states, |k, buf| {
+    finite(stepper.run(samples, &x0, options.keep_states, |k, buf| {
         for (b, row) in buf.iter_mut().zip(u) {
             *b = row[k];
         }
     }))
+}
+
+/// `response`, or an error when an output overflowed the floating-point range (an
+/// unstable model simulated long enough grows past 1e308): the instant is named so
+/// that a shorter horizon can be chosen; never an inf or NaN sample.
+fn finite(response: TimeResponse) -> Result<TimeResponse> {
+    let first = response
+        .outputs
+        .iter()
+        .filter_map(|row| row.iter().position(|v| !v.is_finite()))
+        .min();
+    match first {
+        None => Ok(response),
+        Some(k) => Err(LtiError::Invalid(format!(
+            "the response overflows the floating-point range at t = {:.6e} s (an unstable \
+             pole grows without bound): simulate for less than that",
+            response.time[k]
+        ))),
+    }
 }
 
 fn row_major(m: &Mat<f64>) -> Vec<f64> {

@@ -305,3 +305,32 @@ fn issue_11_unbounded_sample_counts_are_refused() {
         "{err}"
     );
 }
+
+/// Issue 11 (fuzz 1f5b5b24cb948e30: `lti step examples/lti/state_space.toml --duration
+/// 4.86` printed NaN): an unstable model simulated until it overflows is an error that
+/// names the instant, never an inf or NaN sample; a shorter horizon is fine.
+#[test]
+fn an_overflowing_step_response_is_an_error_naming_the_instant() {
+    let sys = StateSpace::new(
+        Mat::from_fn(1, 1, |_, _| 1.0),
+        Mat::from_fn(1, 1, |_, _| 1.0),
+        Mat::from_fn(1, 1, |_, _| 1.0),
+        Mat::zeros(1, 1),
+    )
+    .unwrap();
+    let long = ResponseOptions {
+        duration: Some(1000.0),
+        samples: Some(1001),
+        ..ResponseOptions::default()
+    };
+    let e = step(&sys, 0, &long).unwrap_err().to_string();
+    // e^t overflows just past t = 709.8 s: the first sample beyond is t = 710 s.
+    assert!(e.contains("overflows") && e.contains("t = 7.1"), "{e}");
+    let short = ResponseOptions {
+        duration: Some(10.0),
+        samples: Some(11),
+        ..ResponseOptions::default()
+    };
+    let r = step(&sys, 0, &short).unwrap();
+    assert!(r.outputs[0].iter().all(|v| v.is_finite()));
+}

@@ -208,14 +208,16 @@ impl Tree<'_> {
                     wa.total_cmp(&wb)
                 })?;
                 let w = zhi[a] - zlo[a];
-                if w <= MIN_SPLIT {
+                if !(w > MIN_SPLIT && w.is_finite()) {
                     return None;
                 }
                 let z = self.blocks.controls(&node.relaxed.zeta)[a];
                 let at = if zlo[a] + 0.05 * w < 0.0 && 0.0 < zhi[a] - 0.05 * w {
                     0.0
-                } else {
+                } else if z.is_finite() {
                     z.clamp(zlo[a] + 0.1 * w, zhi[a] - 0.1 * w)
+                } else {
+                    zlo[a] + 0.5 * w
                 };
                 let (mut left_hi, mut right_lo) = (zhi.clone(), zlo.clone());
                 left_hi[a] = at;
@@ -245,7 +247,9 @@ impl Tree<'_> {
         let mut widest: Option<(f64, usize)> = None;
         for j in 0..lo.len() {
             let w = hi[j] - lo[j];
-            if w <= MIN_SPLIT {
+            // An unbounded (or NaN) interval cannot be split at a point inside it: the
+            // node is left open, so the result is reported unproven rather than wrong.
+            if !(w > MIN_SPLIT && w.is_finite()) {
                 continue;
             }
             // The lift's violation weighted by the block's forces in both directions: a
@@ -269,8 +273,10 @@ impl Tree<'_> {
         let w = h - l;
         let at = if l + 0.05 * w < 0.0 && 0.0 < h - 0.05 * w {
             0.0
-        } else {
+        } else if r.zeta[j].is_finite() {
             r.zeta[j].clamp(l + 0.1 * w, h - 0.1 * w)
+        } else {
+            l + 0.5 * w
         };
         Some((j, at))
     }
