@@ -64,8 +64,9 @@ pub enum Command {
         #[command(subcommand)]
         command: CapacityCommand,
     },
-    /// Bearing design: the chapter-5 sizing sequence (`size`) and the search over the
-    /// free parameters of spec Table 3.3 (`search`).
+    /// Bearing design: the chapter-5 sizing sequence (`size`), the per-coil sizing of a
+    /// selection law (`coils`, spec Table 3.1) and the search over the free parameters
+    /// of spec Table 3.3 (`search`).
     Design {
         /// The task.
         #[command(subcommand)]
