@@ -15,12 +15,20 @@
 //! out. When the problem is invariant under `ζ → −ζ` (no offset flux), one block's
 //! sign is fixed at the root.
 //!
+//! Two economies keep the tree cheap where the bound is blind for many levels (the
+//! signs of the saturated poles of an odd stator, which only flux conservation
+//! couples): a child is first tried against the dual at multipliers already known (its
+//! parent's, the incumbent's, and a ring of recent closers, which close most sibling
+//! sign patterns without a solve), and a child whose parent's relaxation names further
+//! blocks to split defers its own relaxation until that evidence is used up.
+//!
 //! The capacity is certified when the largest bound of the open nodes is within the
 //! tolerance of a feasible pattern: [`Certificate::DualTight`] when the root closes,
 //! [`Certificate::BranchAndBound`] when the tree does.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::rc::Rc;
 
 use super::blocks::{Blocks, Direction};
 use super::recovery::Candidate;
@@ -40,8 +48,26 @@ const MIN_SPLIT: f64 = 1e-9;
 struct Node {
     bound: f64,
     region: Region,
-    relaxed: Relaxed,
+    /// The node's relaxation, or an ancestor's while `pending` is set.
+    relaxed: Rc<Relaxed>,
+    /// Set for a node whose relaxation is deferred.
+    pending: Option<Pending>,
 }
+
+/// What a deferred node inherits besides the relaxation.
+#[derive(Debug, Clone)]
+struct Pending {
+    /// The blocks split since the relaxation was solved (not split again on its
+    /// evidence).
+    split: Vec<bool>,
+    /// Smallest split score worth a split without a new solve: a fraction of the
+    /// largest in the relaxation (an interior-point iterate leaves every block slightly
+    /// off its parabola; only the blocks that carry the relaxation gap count).
+    floor: f64,
+}
+
+/// Fraction of the largest split score a block needs to be split on inherited evidence.
+const DEFER_FLOOR: f64 = 0.1;
 
 /// A node's box: block intervals, and in control branching the box of controls they
 /// come from.
@@ -93,7 +119,15 @@ struct Tree<'a> {
     /// Split boxes of the controls instead of block intervals (few controls, many
     /// blocks: a current law).
     by_controls: bool,
+    /// Multipliers that recently closed a node by their dual bound (a ring): nodes of
+    /// one search that differ only in signs the bound cannot see share them, so trying
+    /// them first closes most such nodes without an interior-point solve.
+    closers: Vec<(f64, Vec<f64>)>,
+    next_closer: usize,
 }
+
+/// Size of the ring of closing multipliers.
+const CLOSERS: usize = 8;
 
 /// Largest number of free flux directions for which the search splits the controls.
 const CONTROL_BRANCHING: usize = 3;
@@ -113,14 +147,7 @@ impl Tree<'_> {
     ) -> Option<Node> {
         let (lo, hi) = (&region.lo, &region.hi);
         let cutoff = self.incumbent() + self.tol;
-        // Cheap bounds first: the dual at the parent's and the incumbent's multipliers.
-        let mut cheap = f64::INFINITY;
-        if let Some(p) = parent {
-            cheap = cheap.min(self.blocks.dual_value(self.d, lo, hi, p.lam, &p.mu));
-        }
-        if let Some(c) = &self.best {
-            cheap = cheap.min(self.blocks.dual_value(self.d, lo, hi, c.lam, &c.mu));
-        }
+        let cheap = self.cheap_bound(lo, hi, parent);
         if cheap <= cutoff {
             *bound_out = cheap;
             return None;
@@ -140,6 +167,7 @@ impl Tree<'_> {
         // bring to feasibility is not thereby proven infeasible (its multipliers' rays,
         // followed by `relax`, bring the bound of an infeasible node below any cutoff).
         if relaxed.bound <= cutoff {
+            self.remember_closer(&relaxed);
             return None;
         }
         let mut bound = relaxed.bound;
@@ -173,13 +201,68 @@ impl Tree<'_> {
         Some(Node {
             bound,
             region,
-            relaxed,
+            relaxed: Rc::new(relaxed),
+            pending: None,
         })
+    }
+
+    /// The dual over `[lo, hi]` at multipliers already known: the parent's, the
+    /// incumbent's and the recent closers' (a valid bound whatever they are).
+    fn cheap_bound(&self, lo: &[f64], hi: &[f64], parent: Option<&Relaxed>) -> f64 {
+        let cutoff = self.incumbent() + self.tol;
+        let mut cheap = f64::INFINITY;
+        if let Some(p) = parent {
+            cheap = cheap.min(self.blocks.dual_value(self.d, lo, hi, p.lam, &p.mu));
+        }
+        if let Some(c) = &self.best {
+            cheap = cheap.min(self.blocks.dual_value(self.d, lo, hi, c.lam, &c.mu));
+        }
+        for (lam, mu) in &self.closers {
+            if cheap <= cutoff {
+                break;
+            }
+            cheap = cheap.min(self.blocks.dual_value(self.d, lo, hi, *lam, mu));
+        }
+        cheap
+    }
+
+    /// A child of `node` (split at block `j`) whose relaxation is deferred: it keeps
+    /// the parent's evidence while that names another block to split, so a chain of
+    /// splits the bound cannot see (the signs of saturated poles) costs one solve at
+    /// its end instead of one per level. `None` when a cheap bound closes it.
+    fn defer(&mut self, region: Region, node: &Node, j: usize) -> Option<Node> {
+        let cheap = self.cheap_bound(&region.lo, &region.hi, Some(&node.relaxed));
+        if cheap <= self.incumbent() + self.tol {
+            return None;
+        }
+        self.nodes += 1;
+        let mut pending = node.pending.clone().unwrap_or_else(|| Pending {
+            split: vec![false; region.lo.len()],
+            floor: self.defer_floor(node),
+        });
+        pending.split[j] = true;
+        Some(Node {
+            bound: cheap.min(node.bound),
+            region,
+            relaxed: Rc::clone(&node.relaxed),
+            pending: Some(pending),
+        })
+    }
+
+    /// Adds the multipliers of a relaxation that closed its node to the ring.
+    fn remember_closer(&mut self, relaxed: &Relaxed) {
+        let entry = (relaxed.lam, relaxed.mu.clone());
+        if self.closers.len() < CLOSERS {
+            self.closers.push(entry);
+        } else {
+            self.closers[self.next_closer] = entry;
+        }
+        self.next_closer = (self.next_closer + 1) % CLOSERS;
     }
 
     /// The two children of `node`, or `None` when every interval is too narrow: the
     /// block (or the control that moves it most) chosen by [`Tree::split`].
-    fn children(&self, node: &Node) -> Option<[Region; 2]> {
+    fn children(&self, node: &Node) -> Option<(usize, [Region; 2])> {
         let (j, at) = self.split(node)?;
         let reg = &node.region;
         match &reg.controls {
@@ -187,18 +270,21 @@ impl Tree<'_> {
                 let (mut left_hi, mut right_lo) = (reg.hi.clone(), reg.lo.clone());
                 left_hi[j] = at;
                 right_lo[j] = at;
-                Some([
-                    Region {
-                        lo: reg.lo.clone(),
-                        hi: left_hi,
-                        controls: None,
-                    },
-                    Region {
-                        lo: right_lo,
-                        hi: reg.hi.clone(),
-                        controls: None,
-                    },
-                ])
+                Some((
+                    j,
+                    [
+                        Region {
+                            lo: reg.lo.clone(),
+                            hi: left_hi,
+                            controls: None,
+                        },
+                        Region {
+                            lo: right_lo,
+                            hi: reg.hi.clone(),
+                            controls: None,
+                        },
+                    ],
+                ))
             }
             Some((zlo, zhi)) => {
                 // The control that moves block j most over its own range.
@@ -234,12 +320,53 @@ impl Tree<'_> {
                         controls: Some((zl, zh)),
                     }
                 };
-                Some([child(zlo.clone(), left_hi), child(right_lo, zhi.clone())])
+                Some((
+                    j,
+                    [child(zlo.clone(), left_hi), child(right_lo, zhi.clone())],
+                ))
             }
         }
     }
 
-    /// The block to split and where, or `None` when every interval is too narrow.
+    /// How much block `j` of `node` gains from a split: the lift's violation in the
+    /// node's relaxation, weighted by the block's forces in both directions (a block
+    /// flat in the Lagrangian can still carry the perpendicular force). Zero for a block
+    /// already split on the same evidence or an interval too narrow to split.
+    fn split_score(&self, node: &Node, j: usize) -> f64 {
+        let (lo, hi) = (&node.region.lo, &node.region.hi);
+        let w = hi[j] - lo[j];
+        // An unbounded (or NaN) interval cannot be split at a point inside it: the
+        // node is left open, so the result is reported unproven rather than wrong.
+        if !(w > MIN_SPLIT && w.is_finite()) || node.pending.as_ref().is_some_and(|p| p.split[j]) {
+            return 0.0;
+        }
+        let r = &node.relaxed;
+        let weight = self.d.cu[j][0].abs() + self.d.cp[j][0].abs();
+        let z = r.zeta[j].clamp(lo[j], hi[j]);
+        weight * (r.s[j] - z * z).max(0.0)
+    }
+
+    /// The split score a block of `node` needs to be split on inherited evidence.
+    fn defer_floor(&self, node: &Node) -> f64 {
+        match &node.pending {
+            Some(p) => p.floor,
+            None => {
+                let top = (0..node.region.lo.len())
+                    .map(|i| self.split_score(node, i))
+                    .fold(0.0, f64::max);
+                DEFER_FLOOR * top
+            }
+        }
+    }
+
+    /// Whether `node`'s relaxation names a block other than `j` worth a split.
+    fn splits_beyond(&self, node: &Node, j: usize) -> bool {
+        let floor = self.defer_floor(node);
+        (0..node.region.lo.len()).any(|i| i != j && self.split_score(node, i) > floor)
+    }
+
+    /// The block to split and where, or `None` when every interval is too narrow (or,
+    /// for a deferred node, when its inherited relaxation names no block).
     fn split(&self, node: &Node) -> Option<(usize, f64)> {
         let r = &node.relaxed;
         let (lo, hi) = (&node.region.lo, &node.region.hi);
@@ -247,27 +374,24 @@ impl Tree<'_> {
         let mut widest: Option<(f64, usize)> = None;
         for j in 0..lo.len() {
             let w = hi[j] - lo[j];
-            // An unbounded (or NaN) interval cannot be split at a point inside it: the
-            // node is left open, so the result is reported unproven rather than wrong.
             if !(w > MIN_SPLIT && w.is_finite()) {
                 continue;
             }
-            // The lift's violation weighted by the block's forces in both directions: a
-            // block flat in the Lagrangian can still carry the perpendicular force.
-            let weight = self.d.cu[j][0].abs() + self.d.cp[j][0].abs();
-            let z = r.zeta[j].clamp(lo[j], hi[j]);
-            let score = weight * (r.s[j] - z * z).max(0.0);
+            let score = self.split_score(node, j);
             if best.is_none_or(|(s, _)| score > s) {
                 best = Some((score, j));
             }
+            let weight = self.d.cu[j][0].abs() + self.d.cp[j][0].abs();
             let size = w * w * weight;
             if widest.is_none_or(|(s, _)| size > s) {
                 widest = Some((size, j));
             }
         }
-        let j = match best {
-            Some((s, j)) if s > 0.0 => j,
-            _ => widest?.1,
+        let j = match (best, &node.pending) {
+            (Some((s, j)), Some(p)) if s > p.floor => j,
+            (_, Some(_)) => return None,
+            (Some((s, j)), None) if s > 0.0 => j,
+            (_, None) => widest?.1,
         };
         let (l, h) = (lo[j], hi[j]);
         let w = h - l;
@@ -294,6 +418,8 @@ pub(super) fn search(blocks: &Blocks, d: &Direction, branches: usize, max_nodes:
         best: None,
         nodes: 0,
         by_controls: blocks.free() <= CONTROL_BRANCHING && blocks.free() < blocks.q(),
+        closers: Vec::with_capacity(CLOSERS),
+        next_closer: 0,
     };
     let mut heap = BinaryHeap::new();
     let mut root_bound = f64::NEG_INFINITY;
@@ -349,16 +475,29 @@ pub(super) fn search(blocks: &Blocks, d: &Direction, branches: usize, max_nodes:
             closed = false;
             break;
         }
-        let Some(children) = tree.children(&node) else {
+        if node.pending.is_some() && tree.split(&node).is_none() {
+            // The inherited relaxation names no block left to split: solve the node's.
+            if let Some(fresh) = tree.evaluate(node.region, Some(&node.relaxed), &mut ignored) {
+                heap.push(fresh);
+            }
+            continue;
+        }
+        let Some((j, children)) = tree.children(&node) else {
             final_bound = final_bound.max(node.bound);
             closed = false;
             continue;
         };
+        let lazy = node.region.controls.is_none() && tree.splits_beyond(&node, j);
         for region in children {
             if region.lo.iter().zip(&region.hi).any(|(l, h)| l > h) {
                 continue;
             }
-            if let Some(child) = tree.evaluate(region, Some(&node.relaxed), &mut ignored) {
+            let child = if lazy {
+                tree.defer(region, &node, j)
+            } else {
+                tree.evaluate(region, Some(&node.relaxed), &mut ignored)
+            };
+            if let Some(child) = child {
                 heap.push(child);
             }
         }
