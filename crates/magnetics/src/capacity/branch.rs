@@ -406,13 +406,20 @@ impl Tree<'_> {
     }
 }
 
-/// Best-first branch and bound of the direction `d`, visiting at most `max_nodes` nodes.
-pub(super) fn search(blocks: &Blocks, d: &Direction, branches: usize, max_nodes: usize) -> Search {
+/// Best-first branch and bound of the direction `d`, visiting at most `max_nodes` nodes,
+/// closing nodes to `tol_scale` times the certificate's tolerance.
+pub(super) fn search(
+    blocks: &Blocks,
+    d: &Direction,
+    branches: usize,
+    max_nodes: usize,
+    tol_scale: f64,
+) -> Search {
     let size = branches.max(1) as f64;
     let mut tree = Tree {
         blocks,
         d,
-        tol: CERTIFICATE_TOL * size,
+        tol: CERTIFICATE_TOL * tol_scale * size,
         perp_tol: 1e-10 * size,
         ws: Workspace::default(),
         best: None,
@@ -535,12 +542,14 @@ pub(super) fn search(blocks: &Blocks, d: &Direction, branches: usize, max_nodes:
 
 impl CapacityProblem {
     /// Capacity in direction `theta` by branch and bound (at most `max_nodes` nodes; one
-    /// node is the root relaxation alone).
+    /// node is the root relaxation alone), nodes closed to `tol_scale` times the
+    /// certificate's tolerance.
     pub(super) fn branch_direction(
         &self,
         blocks: &Blocks,
         theta: f64,
         max_nodes: usize,
+        tol_scale: f64,
     ) -> Result<DirectionCapacity> {
         let none = || {
             invalid(
@@ -555,7 +564,7 @@ impl CapacityProblem {
         }
         let scale = self.force_scale();
         let d = blocks.direction(theta, self.external, scale);
-        let s = search(blocks, &d, self.n(), max_nodes);
+        let s = search(blocks, &d, self.n(), max_nodes, tol_scale);
         let Some(best) = s.best else {
             return Err(none());
         };

@@ -295,6 +295,9 @@ pub struct CapacityProblem {
 
 const FEAS_TOL: f64 = 1e-9;
 
+/// Tolerance of the final worst-direction search, relative to the certificate's.
+const PRECISE_TOL: f64 = 1e-3;
+
 fn invalid(quantity: &'static str, value: f64, valid: &str) -> MagneticsError {
     MagneticsError::InvalidParameter {
         element: "load capacity".into(),
@@ -538,9 +541,24 @@ impl CapacityProblem {
             return Err(invalid("direction", theta, "a finite angle in rad"));
         }
         match (&self.blocks, self.method) {
-            (Some(blocks), CapacityMethod::Fast) => self.branch_direction(blocks, theta, 1),
-            (Some(blocks), _) => self.branch_direction(blocks, theta, self.max_nodes),
+            (Some(blocks), CapacityMethod::Fast) => self.branch_direction(blocks, theta, 1, 1.0),
+            (Some(blocks), _) => self.branch_direction(blocks, theta, self.max_nodes, 1.0),
             (None, _) => self.enumerate_direction(self.all_faces(), theta),
+        }
+    }
+
+    /// Capacity in direction `theta` searched to `1e-3` of the certificate's tolerance:
+    /// the value reported for a worst direction. A minimum over directions of values each
+    /// certified only to the tolerance leans to the low side by up to the tolerance;
+    /// the final one is settled closer. `None` when that search does not close (the
+    /// caller keeps the ordinary result) or the method is not branch and bound.
+    fn direction_precise(&self, theta: f64) -> Option<DirectionCapacity> {
+        match (&self.blocks, self.method) {
+            (Some(blocks), CapacityMethod::Auto) => self
+                .branch_direction(blocks, theta, self.max_nodes, PRECISE_TOL)
+                .ok()
+                .filter(|d| d.certificate != Certificate::Unproven),
+            _ => None,
         }
     }
 

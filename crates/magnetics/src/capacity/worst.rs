@@ -154,6 +154,13 @@ impl CapacityProblem {
                 }
             }
         }
+        // The smallest of many values, each certified to the tolerance, leans low:
+        // settle the chosen one more tightly (a feasible pattern, so never below).
+        if let Some(precise) = self.direction_precise(best.direction)
+            && precise.capacity >= best.capacity
+        {
+            best = precise;
+        }
         Ok(best)
     }
 }
