@@ -82,7 +82,13 @@ fn replay_all(open: bool) -> (Vec<String>, Vec<String>) {
     let limiter = Limiter::detect();
     let mut failing = Vec::new();
     let mut passing = Vec::new();
-    for r in regs.iter().filter(|r| r.open.is_some() == open) {
+    // A release-only time-cap case cannot meet its cap with this unoptimized binary;
+    // `ambkit-fuzz --replay` (release) replays it.
+    let skipped = |r: &regress::Regression| r.release_only && cfg!(debug_assertions);
+    for r in regs
+        .iter()
+        .filter(|r| r.open.is_some() == open && !skipped(r))
+    {
         let f = regress::replay(r, &bin(), &caps, &limiter, work.path());
         let line = format!(
             "{} [{}] {}: {}",

@@ -8,7 +8,10 @@
 //! directories), `inputs` (files that must not change), `dirs` (empty directories to
 //! create), `echo` (input strings the command may print back), `json`, `quiet`,
 //! `found` (how the fuzzer found it) and, while the defect is not fixed, `open`
-//! (the defect; such cases are replayed by the ignored test only).
+//! (the defect; such cases are replayed by the ignored test only). `release_only =
+//! true` marks a fixed time-cap case that only an optimized binary meets (the
+//! unoptimized test binary is 10-100 times slower): `ambkit-fuzz --replay` (release)
+//! replays it, the debug test skips it.
 
 use std::path::{Path, PathBuf};
 
@@ -35,6 +38,8 @@ pub struct Regression {
     pub expect_exit: Vec<i32>,
     /// The open defect, while it still fails.
     pub open: Option<String>,
+    /// A fixed time-cap case that only an optimized binary meets.
+    pub release_only: bool,
     /// How it was found.
     pub found: String,
     /// The materialized case (argv, files, outputs, ...).
@@ -233,6 +238,10 @@ pub fn load_all(dir: &Path) -> Result<Vec<Regression>, String> {
             command: get("command"),
             expect_exit,
             open: t.get("open").and_then(Value::as_str).map(str::to_string),
+            release_only: t
+                .get("release_only")
+                .and_then(Value::as_bool)
+                .unwrap_or(false),
             found: get("found"),
             case,
             dir: d,

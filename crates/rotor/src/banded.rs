@@ -332,6 +332,18 @@ impl Csr {
         (kl, ku)
     }
 
+    /// Largest absolute row sum (the infinity norm).
+    pub(crate) fn norm_inf(&self) -> f64 {
+        (0..self.n)
+            .map(|i| {
+                self.val[self.start[i]..self.start[i + 1]]
+                    .iter()
+                    .map(|v| v.abs())
+                    .sum()
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// `y += s A x`.
     pub(crate) fn mul_add<T: Scalar>(&self, x: &[T], s: T, y: &mut [T]) {
         for (i, yi) in y.iter_mut().enumerate() {

@@ -529,6 +529,9 @@ const NEWTON_QUAD: f64 = 1e-8;
 /// A Newton step below this (relative) that is not smaller than half the previous one
 /// is rounding noise: converged.
 const NEWTON_STALL: f64 = 1e-10;
+/// Backward error of a stagnating Newton iterate accepted as converged (a few
+/// roundings of the banded products).
+const BACKWARD_TOL: f64 = 1e-13;
 /// Newton steps per eigenpair at most.
 const NEWTON_STEPS: usize = 8;
 /// Inverse-iteration steps that give the starting vector of each Newton polish.
@@ -711,6 +714,26 @@ fn polish_all(
     Some(out)
 }
 
+/// Normwise backward error of the pair `(lambda, v)` of `Q(lambda) = K + lambda D +
+/// lambda^2 M`: `|Q(lambda) v| / ((|K| + |lambda| |D| + |lambda|^2 |M|) |v|)`, infinity
+/// norms.
+fn backward_error(sp: &SparseMatrices, lambda: Complex64, v: &[Complex64]) -> f64 {
+    let one = Complex64::new(1.0, 0.0);
+    let mut r = vec![Complex64::new(0.0, 0.0); v.len()];
+    sp.k.mul_add(v, one, &mut r);
+    sp.d.mul_add(v, lambda, &mut r);
+    sp.m.mul_add(v, lambda * lambda, &mut r);
+    let inf = |x: &[Complex64]| x.iter().fold(0.0_f64, |a, z| a.max(z.norm()));
+    let scale =
+        sp.k.norm_inf() + lambda.norm() * sp.d.norm_inf() + lambda.norm_sqr() * sp.m.norm_inf();
+    let denom = scale * inf(v);
+    if denom > 0.0 {
+        inf(&r) / denom
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// `u^H v`.
 fn dot(u: &[Complex64], v: &[Complex64]) -> Complex64 {
     u.iter()
@@ -815,6 +838,15 @@ fn newton_polish(
         // (quadratic convergence), or the steps stagnate at the rounding level
         if size <= NEWTON_TOL || size <= NEWTON_QUAD || (size <= NEWTON_STALL && size > 0.5 * last)
         {
+            converged = true;
+            break;
+        }
+        // Steps that stop shrinking while the pair is an eigenpair to rounding (backward
+        // error at the level of the matrices' norms): an ill-conditioned eigenvalue (the
+        // slow gyroscopic precession of a pinned rotor, about 0.001 of the speed) whose
+        // iterates wander within its attainable accuracy. A backward-stable solver can
+        // do no better, so the pair is accepted.
+        if size > 0.5 * last && backward_error(sp, lambda, &v) <= BACKWARD_TOL {
             converged = true;
             break;
         }
@@ -923,5 +955,58 @@ fn make_mode(lambda: Complex64, q: &[Complex64], free: &[usize], ndof: usize) ->
         whirl,
         node_whirl,
         shape,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, reason = "tests")]
+    use super::*;
+    use crate::pinned_beam::{DIAMETER_MODELLED, PinnedBeam};
+
+    /// The pinned beam's slow gyroscopic precession (about 0.00115 of the speed) is
+    /// ill-conditioned: Newton's iterates wander by about 5e-5 (relative) while their
+    /// backward error stays near 1e-16. Continuation from speed to speed must accept
+    /// such a pair (it fell back to a full solve at every speed between 2700 and 7500
+    /// rpm, 10 times slower: fuzz case e31e116c), and the continued value must agree
+    /// with the full solve's to that accuracy.
+    #[test]
+    fn continuation_accepts_an_ill_conditioned_precession_at_rounding_level() {
+        let rotor = PinnedBeam::new(DIAMETER_MODELLED, 0.005, 0.5)
+            .rotor()
+            .unwrap();
+        let opts = DampedModeOptions {
+            count: 8,
+            method: EigenMethod::Dense,
+            ..DampedModeOptions::default()
+        };
+        let (s0, s1) = (650.0, 668.0);
+        let before = damped_modes(&rotor, s0, &opts).unwrap().modes;
+        let seeds: Vec<Complex64> = before.iter().map(|m| m.eigenvalue).collect();
+        let continued = continue_modes(&rotor, s1, &before, &seeds, 0.05, 0.9)
+            .expect("every mode continues, the precession included");
+        let full = damped_modes(&rotor, s1, &opts).unwrap().modes;
+        let slowest = |modes: &[DampedMode]| {
+            modes
+                .iter()
+                .map(|m| m.eigenvalue)
+                .min_by(|a, b| a.norm().total_cmp(&b.norm()))
+                .unwrap()
+        };
+        let (c, f) = (slowest(&continued), slowest(&full));
+        // The precession, proportional to the speed.
+        assert!((c.im / s1 - 0.00115).abs() < 1e-4, "{c}");
+        assert!(
+            (c - f).norm() <= 1e-3 * f.norm(),
+            "continued {c} vs full {f}"
+        );
+        for (m, g) in continued.iter().zip(&full) {
+            assert!(
+                (m.eigenvalue - g.eigenvalue).norm() <= 1e-3 * g.eigenvalue.norm(),
+                "{} vs {}",
+                m.eigenvalue,
+                g.eigenvalue
+            );
+        }
     }
 }
