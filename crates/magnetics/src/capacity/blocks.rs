@@ -18,7 +18,7 @@
 //! optimum of the convex relaxation that replaces each `ζ_j²` by a point of the convex
 //! hull of the parabola over `[l_j, h_j]` ([`super::relaxation`]).
 
-use super::linalg::solve_dense;
+use super::linalg::solve_dense_columns;
 use super::{CapacityProblem, FEAS_TOL};
 use crate::current_selection::null_space;
 use crate::error::Result;
@@ -126,18 +126,14 @@ impl Blocks {
         let vtv: Vec<f64> = (0..r * r)
             .map(|x| (0..q).map(|j| reps[j][x / r] * reps[j][x % r]).sum())
             .collect();
-        let mut to_z = vec![0.0; r * q];
-        for j in 0..q {
-            let col = solve_dense(&vtv, &reps[j], r).ok_or_else(|| {
-                crate::error::MagneticsError::Singular(
-                    "the flux blocks of the capacity problem do not span the free directions"
-                        .into(),
-                )
-            })?;
-            for a in 0..r {
-                to_z[a * q + j] = col[a];
-            }
-        }
+        // One elimination for all q right-hand sides (VᵀV)⁻¹ V_j, which are the
+        // columns of (VᵀV)⁻¹ Vᵀ (r × q, row-major): exactly `to_z`.
+        let vt_rows: Vec<f64> = (0..r * q).map(|x| reps[x % q][x / q]).collect();
+        let to_z = solve_dense_columns(&vtv, &vt_rows, r, q).ok_or_else(|| {
+            crate::error::MagneticsError::Singular(
+                "the flux blocks of the capacity problem do not span the free directions".into(),
+            )
+        })?;
         let mut lo = vec![f64::NEG_INFINITY; q];
         let mut hi = vec![f64::INFINITY; q];
         let mut coef: [Vec<[f64; 3]>; 2] = [vec![[0.0; 3]; q], vec![[0.0; 3]; q]];

@@ -3,6 +3,13 @@
 /// Solves the dense square system `a x = b` (row-major, n × n) by Gaussian elimination
 /// with partial pivoting; `None` if (numerically) singular.
 pub(super) fn solve_dense(a: &[f64], b: &[f64], n: usize) -> Option<Vec<f64>> {
+    solve_dense_columns(a, b, n, 1)
+}
+
+/// Solves `a X = B` for the `cols` right-hand sides of `b` (row-major, n × cols) in one
+/// elimination, the same arithmetic column by column as [`solve_dense`]: `O(n^3 + n^2
+/// cols)` instead of a factorization per column.
+pub(super) fn solve_dense_columns(a: &[f64], b: &[f64], n: usize, cols: usize) -> Option<Vec<f64>> {
     let mut m = a.to_vec();
     let mut x = b.to_vec();
     let scale = m.iter().fold(0.0_f64, |s, v| s.max(v.abs())).max(1e-300);
@@ -20,7 +27,9 @@ pub(super) fn solve_dense(a: &[f64], b: &[f64], n: usize) -> Option<Vec<f64>> {
             for j in 0..n {
                 m.swap(c * n + j, p * n + j);
             }
-            x.swap(c, p);
+            for j in 0..cols {
+                x.swap(c * cols + j, p * cols + j);
+            }
         }
         let piv = m[c * n + c];
         for i in c + 1..n {
@@ -29,16 +38,20 @@ pub(super) fn solve_dense(a: &[f64], b: &[f64], n: usize) -> Option<Vec<f64>> {
                 for j in c..n {
                     m[i * n + j] -= f * m[c * n + j];
                 }
-                x[i] -= f * x[c];
+                for j in 0..cols {
+                    x[i * cols + j] -= f * x[c * cols + j];
+                }
             }
         }
     }
     for c in (0..n).rev() {
-        let mut s = x[c];
-        for j in c + 1..n {
-            s -= m[c * n + j] * x[j];
+        for j in 0..cols {
+            let mut s = x[c * cols + j];
+            for k in c + 1..n {
+                s -= m[c * n + k] * x[k * cols + j];
+            }
+            x[c * cols + j] = s / m[c * n + c];
         }
-        x[c] = s / m[c * n + c];
     }
     Some(x)
 }

@@ -89,7 +89,7 @@ use crate::force::ForceComponent;
 use crate::network::{BranchKind, MagneticNetwork};
 use crate::pose::Pose;
 use enumeration::Face;
-use linalg::solve_dense;
+use linalg::solve_dense_columns;
 
 /// Which flux patterns the capacity may use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -398,23 +398,22 @@ impl CapacityProblem {
         };
         // R^{-1} (N C) and R^{-1} (s + N C_fixed).
         let r_rows: Vec<f64> = (0..n_b * n_b).map(|k| bm.r[(k / n_b, k % n_b)]).collect();
+        // One elimination for every right-hand side: the coupled coil columns and the
+        // constant term (a factorization per column made a 1000-pole network O(n^4)).
         let m = coupling.ncols();
-        let mut t_full = Mat::<f64>::zeros(n_b, m);
-        for j in 0..m {
-            let rhs: Vec<f64> = (0..n_b)
-                .map(|i| (0..n_coils).map(|k| bm.n[(i, k)] * coupling[(k, j)]).sum())
-                .collect();
-            let col = solve_dense(&r_rows, &rhs, n_b)
-                .ok_or_else(|| MagneticsError::Singular("the book matrix R is singular".into()))?;
-            for i in 0..n_b {
-                t_full[(i, j)] = col[i];
+        let n_times_c = &bm.n * &coupling;
+        let mut rhs = vec![0.0; n_b * (m + 1)];
+        for i in 0..n_b {
+            for j in 0..m {
+                rhs[i * (m + 1) + j] = n_times_c[(i, j)];
             }
+            rhs[i * (m + 1) + m] =
+                bm.source[i] + (0..n_coils).map(|k| bm.n[(i, k)] * fixed[k]).sum::<f64>();
         }
-        let rhs0: Vec<f64> = (0..n_b)
-            .map(|i| bm.source[i] + (0..n_coils).map(|k| bm.n[(i, k)] * fixed[k]).sum::<f64>())
-            .collect();
-        let b0_full = solve_dense(&r_rows, &rhs0, n_b)
+        let x = solve_dense_columns(&r_rows, &rhs, n_b, m + 1)
             .ok_or_else(|| MagneticsError::Singular("the book matrix R is singular".into()))?;
+        let t_full = Mat::<f64>::from_fn(n_b, m, |i, j| x[i * (m + 1) + j]);
+        let b0_full: Vec<f64> = (0..n_b).map(|i| x[i * (m + 1) + m]).collect();
         // Flux-carrying rows.
         let rows: Vec<usize> = net
             .branches()

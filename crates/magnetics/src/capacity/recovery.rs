@@ -13,6 +13,9 @@ use super::linalg::solve_dense;
 use super::relaxation::{MIN_WIDTH, Relaxed};
 
 /// Newton iterations of the KKT polish.
+/// Most null-space directions a completion searches along.
+const NULL_DIRECTIONS: usize = 16;
+
 const NEWTON_ITERATIONS: usize = 30;
 
 /// Largest number of flat blocks whose sign patterns the rounding tries (2^6 patterns).
@@ -138,9 +141,14 @@ impl Blocks {
                 *z += c * b;
             }
         }
-        // Null space of the equality rows over the flat blocks.
+        // Null space of the equality rows over the flat blocks: its first
+        // NULL_DIRECTIONS vectors (the whole of it on a stator of a few dozen poles;
+        // beyond, the explicit basis would cost O(m^3) per node for a heuristic).
         let mut null: Vec<Vec<f64>> = Vec::new();
         for a in 0..m {
+            if null.len() == NULL_DIRECTIONS {
+                break;
+            }
             let mut v = vec![0.0; m];
             v[a] = 1.0;
             for bv in rows.iter().map(|(v, _)| v).chain(null.iter()) {
