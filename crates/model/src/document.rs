@@ -13,7 +13,7 @@ use std::ops::Range;
 use serde_spanned::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use crate::error::{Issue, IssueKind, ModelError};
+use crate::error::{Issue, IssueKind, ModelError, line_starts};
 use crate::suggest;
 use crate::units::{Dimension, UnitError, parse_quantity};
 
@@ -29,13 +29,14 @@ pub(crate) fn parse_document<'i>(
     if errors.is_empty() {
         return Ok(root);
     }
+    let starts = line_starts(source);
     let issues = errors
         .iter()
         .map(|e| {
             let issue = Issue::new(IssueKind::Syntax, format!("invalid TOML: {}", e.message()))
                 .help("see https://toml.io for the syntax; quantities with units are quoted strings, e.g. gap = \"0.5 mm\"");
             match e.span() {
-                Some(span) => issue.at(span, "here").locate(source),
+                Some(span) => issue.at(span, "here").locate_in(source, &starts),
                 None => issue,
             }
         })
@@ -47,6 +48,8 @@ pub(crate) fn parse_document<'i>(
 pub(crate) struct Context<'s> {
     source: &'s str,
     issues: Vec<Issue>,
+    /// Line starts of `source`, built at the first issue.
+    starts: Option<Vec<usize>>,
 }
 
 impl<'s> Context<'s> {
@@ -55,12 +58,15 @@ impl<'s> Context<'s> {
         Self {
             source,
             issues: Vec::new(),
+            starts: None,
         }
     }
 
     /// Records an issue (its line and column are computed here).
     pub(crate) fn push(&mut self, issue: Issue) {
-        self.issues.push(issue.locate(self.source));
+        let source = self.source;
+        let starts = self.starts.get_or_insert_with(|| line_starts(source));
+        self.issues.push(issue.locate_in(source, starts));
     }
 
     /// `Ok(value)` if no issue was recorded, else all issues sorted by position.

@@ -104,10 +104,12 @@ impl Issue {
         self
     }
 
-    /// Fills line and column from the span.
-    pub(crate) fn locate(mut self, source: &str) -> Self {
+    /// Fills line and column from the span, with the byte offsets at which the lines of
+    /// `source` start ([`line_starts`]): a binary search, so that thousands of issues in
+    /// a big file do not each scan it from the start.
+    pub(crate) fn locate_in(mut self, source: &str, starts: &[usize]) -> Self {
         if let Some(span) = &self.span {
-            let (line, column) = line_column(source, span.start);
+            let (line, column) = line_column_in(source, starts, span.start);
             self.line = Some(line);
             self.column = Some(column);
         }
@@ -145,6 +147,23 @@ impl Issue {
 }
 
 /// 1-based line and column (in chars) of a byte offset.
+/// The byte offsets at which the lines of `source` start.
+pub(crate) fn line_starts(source: &str) -> Vec<usize> {
+    std::iter::once(0)
+        .chain(source.match_indices('\n').map(|(i, _)| i + 1))
+        .collect()
+}
+
+/// 1-based line and column (in chars) of `offset`, by the line starts of `source`.
+fn line_column_in(source: &str, starts: &[usize], offset: usize) -> (usize, usize) {
+    let offset = offset.min(source.len());
+    let line = starts.partition_point(|&s| s <= offset).max(1);
+    let start = starts.get(line - 1).copied().unwrap_or(0).min(offset);
+    let column = source.get(start..offset).map_or(0, |t| t.chars().count()) + 1;
+    (line, column)
+}
+
+#[cfg(test)]
 fn line_column(source: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(source.len());
     let before = source.get(..offset).unwrap_or(source);
@@ -191,7 +210,13 @@ pub struct ModelError {
     file: String,
     source: Option<NamedSource<Arc<str>>>,
     issues: Vec<Issue>,
+    /// The line that stands for the issues beyond [`MAX_SHOWN`] in the report.
+    more: Option<Box<Issue>>,
 }
+
+/// Most issues the report renders (all stay in [`ModelError::issues`]): a file with ten
+/// thousand mistakes repeated (a fuzzer's duplicated table) must not print 120 000 lines.
+pub const MAX_SHOWN: usize = 20;
 
 impl ModelError {
     /// An error for `file` with its text (if it could be read) and at least one issue.
@@ -206,10 +231,23 @@ impl ModelError {
         };
         let source =
             source.map(|s| NamedSource::new(file, Arc::<str>::from(s)).with_language("TOML"));
+        let more = (issues.len() > MAX_SHOWN).then(|| {
+            Box::new(
+                Issue::new(
+                    IssueKind::System,
+                    format!(
+                        "... and {} more problems not shown",
+                        issues.len() - MAX_SHOWN
+                    ),
+                )
+                .help("fix the problems above and run again"),
+            )
+        });
         Self {
             file: file.to_string(),
             source,
             issues,
+            more,
         }
     }
 
@@ -279,13 +317,50 @@ impl Diagnostic for ModelError {
         if self.issues.len() < 2 {
             return None;
         }
-        Some(Box::new(self.issues.iter().map(|i| i as &dyn Diagnostic)))
+        Some(Box::new(
+            self.issues
+                .iter()
+                .take(MAX_SHOWN)
+                .chain(self.more.as_deref())
+                .map(|i| i as &dyn Diagnostic),
+        ))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A file with thousands of repeated mistakes (fuzz case: a controller table
+    /// repeated 10 000 times, 9998 duplicate names) printed 120 000 lines in 49 s: the
+    /// report shows the first [`MAX_SHOWN`] and a count; every issue is kept.
+    #[test]
+    fn a_report_of_many_issues_shows_the_first_and_counts_the_rest() {
+        let issues: Vec<Issue> = (0..30)
+            .map(|k| Issue::new(IssueKind::Conflict, format!("problem {k}")))
+            .collect();
+        let e = ModelError::new("m.toml", Some("a = 1\n"), issues);
+        assert_eq!(e.issues().len(), 30);
+        let shown: Vec<String> = e.related().unwrap().map(|d| d.to_string()).collect();
+        assert_eq!(shown.len(), MAX_SHOWN + 1);
+        assert_eq!(shown[MAX_SHOWN], "... and 10 more problems not shown");
+        assert_eq!(e.to_string(), "30 problems in model file m.toml");
+    }
+
+    #[test]
+    fn indexed_line_column_agrees_with_the_scan() {
+        let s = "a = 1\nbb = \"é\"\n\nccc = 3";
+        let starts = line_starts(s);
+        for offset in 0..=s.len() + 2 {
+            if s.is_char_boundary(offset.min(s.len())) {
+                assert_eq!(
+                    line_column_in(s, &starts, offset),
+                    line_column(s, offset),
+                    "{offset}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn line_column_counts_from_one() {
