@@ -46,6 +46,7 @@
 
 pub mod campaign;
 pub mod case;
+pub mod document;
 pub mod examples;
 pub mod known;
 pub mod mutate;

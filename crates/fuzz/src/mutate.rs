@@ -11,6 +11,7 @@ use rand::Rng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use toml::{Table, Value};
 
+use crate::document::{self, HUGE_MARK};
 use crate::npy;
 use crate::values::{BAD_UNITS, Profile, SPECIAL_NUMBERS};
 
@@ -281,8 +282,6 @@ fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {
     hay.windows(needle.len()).position(|w| w == needle)
 }
 
-const HUGE_MARK: &str = "@@AMBKIT_FUZZ_HUGE_";
-
 fn get_mut<'a>(root: &'a mut Value, path: &[Seg]) -> Option<&'a mut Value> {
     let mut node = root;
     for seg in path {
@@ -376,16 +375,7 @@ pub fn apply(
                 apply_structural(&mut root, m, &mut sides);
             }
             if let Value::Table(t) = root {
-                if let Ok(mut text) = toml::to_string(&t) {
-                    while let Some(start) = text.find(&format!("\"{HUGE_MARK}")) {
-                        let rest = &text[start + 1 + HUGE_MARK.len()..];
-                        let Some(end) = rest.find("@@\"") else { break };
-                        let digits = rest[..end].to_string();
-                        let stop = start + 1 + HUGE_MARK.len() + end + 3;
-                        text.replace_range(start..stop, &digits);
-                    }
-                    bytes = text.into_bytes();
-                }
+                bytes = document::render(&t).into_bytes();
             }
         }
     }
