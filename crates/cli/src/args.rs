@@ -15,8 +15,9 @@ of a Six-Degree-of-Freedom Large-Gap Magnetic Suspension System, NASA TM-112868,
 /// The size caps, for `--help`.
 pub const LIMITS_HELP: &str = "Size limits: every command estimates the memory and work its \
 options ask for before it starts and refuses more than 4 GiB of memory (--max-memory SIZE \
-raises it), 10 million design-search candidates, 100 million simulation steps or 1e13 \
-floating-point operations of a sweep (--no-limits lifts every cap). Input files are read up \
+raises it), 10 million design-search candidates, 100 million simulation steps, 1e13 \
+floating-point operations of a sweep or 3e10 of a load-capacity search (--no-limits lifts \
+every cap). Input files are read up \
 to 256 MiB.";
 
 /// ambkit: engineering toolkit for active magnetic bearings and large-gap magnetic suspension.
@@ -37,7 +38,7 @@ pub struct Cli {
     #[arg(long, global = true, value_name = "SIZE")]
     pub max_memory: Option<String>,
     /// Lift every size cap (memory, design-search candidates, simulation steps, sweep
-    /// work): the command runs whatever it costs.
+    /// and load-capacity work): the command runs whatever it costs.
     #[arg(long, global = true)]
     pub no_limits: bool,
 }

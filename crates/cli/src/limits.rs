@@ -13,6 +13,7 @@
 //! | output samples of a simulation                         | by memory          | `--max-memory`           |
 //! | dense linear-algebra work (points x n^3 of a sweep)    | 1e13 operations    | `--no-limits`            |
 //! | coil field evaluations (quadrature nodes x coils)      | 200 000            | `--no-limits`            |
+//! | load-capacity work (estimated operations, setup and every search node) | 3e10 | `--no-limits`    |
 //! | text on stdout (a JSON document or a table)            | 32 MiB             | `--no-limits`            |
 //!
 //! The stdout cap holds for `--json` and for the human tables alike: a result too big
@@ -44,6 +45,18 @@ pub const MAX_STDOUT: f64 = 32.0 * 1024.0 * 1024.0;
 /// node, some 30 us each) without `--no-limits`: about 6 s, 50 times the default
 /// quadrature of the example's eight coils.
 pub const MAX_FIELD_EVALUATIONS: f64 = 2e5;
+
+/// Largest estimated work of a load-capacity computation (`actuator capacity`, the
+/// report's capacity section) without `--no-limits`: the setup's eliminations and
+/// every branch-and-bound node, counted by the magnetics crate as it goes. About 15 s
+/// of a large network's nodes; a stator of up to 20 poles needs a few percent of it.
+pub const MAX_CAPACITY_WORK: f64 = 3e10;
+
+/// The load-capacity work limit in force: [`MAX_CAPACITY_WORK`], or none with
+/// `--no-limits`.
+pub fn capacity_work() -> Option<f64> {
+    current().work.then_some(MAX_CAPACITY_WORK)
+}
 
 /// The caps in force for this run.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -55,6 +55,21 @@ pub enum MagneticsError {
         /// Entries expected.
         expected: usize,
     },
+    /// A computation would need more work than its limit allows.
+    #[error(
+        "{what} needs more than the work limit of {limit:.1e} floating-point operations \
+         (about {estimate:.1e} estimated): use a smaller network or fewer directions, or \
+         lift the limit"
+    )]
+    WorkLimit {
+        /// The computation and its size.
+        what: String,
+        /// The estimated operations: those spent, plus the next step's when it was
+        /// refused before it started.
+        estimate: f64,
+        /// The limit.
+        limit: f64,
+    },
     /// The network equations are singular (e.g. an iron loop of zero reluctance with no gap).
     #[error("the network equations are singular: {0}")]
     Singular(String),

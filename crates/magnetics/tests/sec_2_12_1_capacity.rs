@@ -749,3 +749,34 @@ fn sec_2_12_1_regression_four_pole_current_law_unconverged_relaxation() {
     );
     assert!((a.capacity / unit() - 0.49917478312).abs() <= 1e-9);
 }
+
+/// A work limit bounds the whole computation: a limit below the setup's estimate refuses
+/// the problem before the setup, one below the first directions' needs stops the polar
+/// curve with the estimate, and one above it changes nothing.
+#[test]
+fn a_work_limit_refuses_or_stops_the_computation_with_its_estimate() {
+    use ambkit_magnetics::MagneticsError;
+    let net = stator(&symmetric(17, 0.0), 17);
+    let with_limit = |limit: f64| {
+        let mut options = CapacityOptions::new(CapacityMode::Limiting, BSAT);
+        options.max_work = Some(limit);
+        CapacityProblem::new(&net, None, &options).and_then(|p| p.polar(360))
+    };
+    for limit in [1e3, 1e6] {
+        match with_limit(limit) {
+            Err(MagneticsError::WorkLimit {
+                estimate,
+                limit: l,
+                what,
+            }) => {
+                assert_eq!(l, limit);
+                assert!(estimate > limit, "{what}: {estimate} <= {limit}");
+                assert!(what.contains("load capacity"), "{what}");
+            }
+            other => panic!("limit {limit}: expected a work-limit error, got {other:?}"),
+        }
+    }
+    let free = limiting(&net).polar(360).unwrap();
+    let bounded = with_limit(1e12).unwrap();
+    assert_eq!(bounded.min_capacity, free.min_capacity);
+}

@@ -104,6 +104,7 @@ pub fn polar_capacity(
     directions: usize,
 ) -> Result<ambkit_magnetics::capacity::PolarCapacity, CliError> {
     let mut options = CapacityOptions::new(mode, saturation);
+    options.max_work = crate::limits::capacity_work();
     if horseshoe {
         options.coil_coupling = Some(ambkit_magnetics::capacity::horseshoe_pairs(
             model.network.coils().len(),
@@ -119,8 +120,16 @@ pub fn polar_capacity(
             model.operating_point.control.get(b).copied().unwrap_or(0.0),
         ));
     }
-    let problem = CapacityProblem::new(&model.network, Some(&selection), &options)?;
-    Ok(problem.polar(directions)?)
+    let work_limit = |e: ambkit_magnetics::MagneticsError| match e {
+        ambkit_magnetics::MagneticsError::WorkLimit { .. } => CliError::argument(
+            e.to_string(),
+            "lower --directions, or run it whatever it costs with --no-limits",
+        ),
+        other => other.into(),
+    };
+    let problem =
+        CapacityProblem::new(&model.network, Some(&selection), &options).map_err(work_limit)?;
+    problem.polar(directions).map_err(work_limit)
 }
 
 /// The report subsection of an actuator's polar load capacity (spec 2.12): the

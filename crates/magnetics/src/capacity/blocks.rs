@@ -18,7 +18,10 @@
 //! optimum of the convex relaxation that replaces each `ζ_j²` by a point of the convex
 //! hull of the parabola over `[l_j, h_j]` ([`super::relaxation`]).
 
+use std::sync::Arc;
+
 use super::linalg::solve_dense_columns;
+use super::work::WorkMeter;
 use super::{CapacityProblem, FEAS_TOL};
 use crate::current_selection::null_space;
 use crate::error::Result;
@@ -49,6 +52,8 @@ pub(super) struct Blocks {
     /// True when the problem is invariant under `ζ → −ζ` (no offset flux: every linear
     /// force term vanishes and every interval is symmetric about 0).
     pub(super) symmetric: bool,
+    /// The problem's work budget, charged by the costly heuristics.
+    pub(super) work: Arc<WorkMeter>,
 }
 
 /// Largest value of `a ζ² + b ζ` on `[lo, hi]` and a maximizer.
@@ -80,6 +85,72 @@ pub(super) struct Direction {
     pub(super) cp: Vec<[f64; 3]>,
 }
 
+/// Finds, among unit vectors already seen, the first one parallel (or antiparallel) to
+/// a new unit vector, `|v·w| ≥ 1 − 1e-12`, without comparing against all of them: such
+/// vectors differ by at most `sqrt(2e-12)` in every coordinate, so their projections on
+/// a fixed direction `w` lie within [`ParallelIndex::WINDOW`] of each other (or of each
+/// other's negatives), and only the candidates in those windows of a sorted list are
+/// compared. A 1000-pole network has some 2000 blocks of 1000 coordinates: the scan of
+/// every block for every row was 6e9 operations.
+struct ParallelIndex {
+    /// The fixed projection direction (unit, no coordinate zero).
+    w: Vec<f64>,
+    /// `(v·w, block)` of every block so far, sorted by projection.
+    sorted: Vec<(f64, usize)>,
+}
+
+impl ParallelIndex {
+    /// Twice the largest projection difference of parallel unit vectors (`sqrt(2e-12)`).
+    const WINDOW: f64 = 3e-6;
+
+    fn new(r: usize) -> Self {
+        // Irregular positive weights, so that no structured pair of distinct directions
+        // projects alike by design (a collision only costs one extra comparison).
+        let raw: Vec<f64> = (0..r)
+            .map(|a| 1.0 + ((a as f64 + 1.0) * 0.618_034).fract())
+            .collect();
+        let norm = raw.iter().map(|x| x * x).sum::<f64>().sqrt();
+        ParallelIndex {
+            w: raw.iter().map(|x| x / norm).collect(),
+            sorted: Vec::new(),
+        }
+    }
+
+    fn projection(&self, v: &[f64]) -> f64 {
+        self.w.iter().zip(v).map(|(a, b)| a * b).sum()
+    }
+
+    /// The first block (smallest index) parallel to `v`, with the dot product.
+    fn find(&self, reps: &[Vec<f64>], v: &[f64]) -> Option<(usize, f64)> {
+        let p = self.projection(v);
+        let mut best: Option<(usize, f64)> = None;
+        for centre in [p, -p] {
+            let start = self
+                .sorted
+                .partition_point(|&(x, _)| x < centre - Self::WINDOW);
+            for &(x, j) in &self.sorted[start..] {
+                if x > centre + Self::WINDOW {
+                    break;
+                }
+                if best.is_some_and(|(b, _)| b <= j) {
+                    continue;
+                }
+                let d: f64 = reps[j].iter().zip(v).map(|(a, b)| a * b).sum();
+                if d.abs() >= 1.0 - 1e-12 {
+                    best = Some((j, d));
+                }
+            }
+        }
+        best
+    }
+
+    fn insert(&mut self, v: &[f64], block: usize) {
+        let p = self.projection(v);
+        let at = self.sorted.partition_point(|&(x, _)| x < p);
+        self.sorted.insert(at, (p, block));
+    }
+}
+
 impl Blocks {
     /// Groups the rows of `problem`'s basis into blocks.
     pub(super) fn new(problem: &CapacityProblem) -> Result<Blocks> {
@@ -88,6 +159,7 @@ impl Blocks {
         let mut members: Vec<Vec<(usize, f64)>> = Vec::new();
         let mut fixed = [0.0; 2];
         let mut feasible = true;
+        let mut index = ParallelIndex::new(r);
         for i in 0..n {
             let row = &problem.u[i * r..(i + 1) * r];
             let norm = row.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -101,16 +173,10 @@ impl Blocks {
                 continue;
             }
             let v: Vec<f64> = row.iter().map(|x| x / norm).collect();
-            let found = reps.iter().position(|rep| {
-                let d: f64 = rep.iter().zip(&v).map(|(a, b)| a * b).sum();
-                d.abs() >= 1.0 - 1e-12
-            });
-            match found {
-                Some(j) => {
-                    let d: f64 = reps[j].iter().zip(&v).map(|(a, b)| a * b).sum();
-                    members[j].push((i, norm * d.signum()));
-                }
+            match index.find(&reps, &v) {
+                Some((j, d)) => members[j].push((i, norm * d.signum())),
                 None => {
+                    index.insert(&v, reps.len());
                     reps.push(v);
                     members.push(vec![(i, norm)]);
                 }
@@ -122,12 +188,10 @@ impl Blocks {
         let null = null_space(&vt)?;
         let k = null.ncols();
         let e: Vec<f64> = (0..k * q).map(|x| null[(x % q, x / q)]).collect();
-        // (VᵀV)⁻¹ Vᵀ.
-        let vtv: Vec<f64> = (0..r * r)
-            .map(|x| (0..q).map(|j| reps[j][x / r] * reps[j][x % r]).sum())
-            .collect();
-        // One elimination for all q right-hand sides (VᵀV)⁻¹ V_j, which are the
-        // columns of (VᵀV)⁻¹ Vᵀ (r × q, row-major): exactly `to_z`.
+        // (VᵀV)⁻¹ Vᵀ, by one elimination for all q right-hand sides (VᵀV)⁻¹ V_j, which
+        // are the columns of (VᵀV)⁻¹ Vᵀ (r × q, row-major): exactly `to_z`.
+        let gram = &vt * vt.transpose();
+        let vtv: Vec<f64> = (0..r * r).map(|x| gram[(x / r, x % r)]).collect();
         let vt_rows: Vec<f64> = (0..r * q).map(|x| reps[x % q][x / q]).collect();
         let to_z = solve_dense_columns(&vtv, &vt_rows, r, q).ok_or_else(|| {
             crate::error::MagneticsError::Singular(
@@ -174,6 +238,7 @@ impl Blocks {
             r,
             feasible,
             symmetric,
+            work: Arc::clone(&problem.work),
         })
     }
 

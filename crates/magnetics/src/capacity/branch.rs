@@ -33,6 +33,7 @@ use std::rc::Rc;
 use super::blocks::{Blocks, Direction};
 use super::recovery::Candidate;
 use super::relaxation::{Relaxed, Workspace, relax};
+use super::work::{WorkMeter, node_cost};
 use super::{CapacityProblem, Certificate, DirectionCapacity, invalid};
 use crate::error::Result;
 
@@ -124,6 +125,10 @@ struct Tree<'a> {
     /// them first closes most such nodes without an interior-point solve.
     closers: Vec<(f64, Vec<f64>)>,
     next_closer: usize,
+    /// The problem's work budget, charged per relaxation.
+    work: &'a WorkMeter,
+    /// The cost of one relaxation.
+    node_cost: f64,
 }
 
 /// Size of the ring of closing multipliers.
@@ -153,6 +158,7 @@ impl Tree<'_> {
             return None;
         }
         self.nodes += 1;
+        self.work.charge(self.node_cost);
         let relaxed = relax(
             self.blocks,
             self.d,
@@ -414,6 +420,7 @@ pub(super) fn search(
     branches: usize,
     max_nodes: usize,
     tol_scale: f64,
+    work: &WorkMeter,
 ) -> Search {
     let size = branches.max(1) as f64;
     let mut tree = Tree {
@@ -427,6 +434,8 @@ pub(super) fn search(
         by_controls: blocks.free() <= CONTROL_BRANCHING && blocks.free() < blocks.q(),
         closers: Vec::with_capacity(CLOSERS),
         next_closer: 0,
+        work,
+        node_cost: node_cost(blocks.q(), blocks.k),
     };
     let mut heap = BinaryHeap::new();
     let mut root_bound = f64::NEG_INFINITY;
@@ -477,7 +486,7 @@ pub(super) fn search(
         if node.bound <= tree.incumbent() + tree.tol {
             continue;
         }
-        if tree.nodes >= max_nodes {
+        if tree.nodes >= max_nodes || work.exhausted() {
             final_bound = final_bound.max(node.bound);
             closed = false;
             break;
@@ -564,7 +573,10 @@ impl CapacityProblem {
         }
         let scale = self.force_scale();
         let d = blocks.direction(theta, self.external, scale);
-        let s = search(blocks, &d, self.n(), max_nodes, tol_scale);
+        let s = search(blocks, &d, self.n(), max_nodes, tol_scale, &self.work);
+        if self.work.exhausted() {
+            return Err(self.work.stopped(&self.work_subject(None)));
+        }
         let Some(best) = s.best else {
             return Err(none());
         };

@@ -10,6 +10,9 @@ pub(super) fn solve_dense(a: &[f64], b: &[f64], n: usize) -> Option<Vec<f64>> {
 /// elimination, the same arithmetic column by column as [`solve_dense`]: `O(n^3 + n^2
 /// cols)` instead of a factorization per column.
 pub(super) fn solve_dense_columns(a: &[f64], b: &[f64], n: usize, cols: usize) -> Option<Vec<f64>> {
+    if n >= BLOCKED_FROM {
+        return solve_blocked(a, b, n, cols);
+    }
     let mut m = a.to_vec();
     let mut x = b.to_vec();
     let scale = m.iter().fold(0.0_f64, |s, v| s.max(v.abs())).max(1e-300);
@@ -54,6 +57,25 @@ pub(super) fn solve_dense_columns(a: &[f64], b: &[f64], n: usize, cols: usize) -
         }
     }
     Some(x)
+}
+
+/// The order from which [`solve_dense_columns`] uses faer's blocked LU (the same
+/// partial pivoting and singularity test; the plain loops are faster for the small
+/// systems of the solvers' inner loops, the blocked one for a large network's setup).
+const BLOCKED_FROM: usize = 128;
+
+/// [`solve_dense_columns`] by faer's partially pivoted LU.
+fn solve_blocked(a: &[f64], b: &[f64], n: usize, cols: usize) -> Option<Vec<f64>> {
+    use faer::linalg::solvers::{PartialPivLu, Solve};
+    let scale = a.iter().fold(0.0_f64, |s, v| s.max(v.abs())).max(1e-300);
+    let m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
+    let lu = PartialPivLu::new(m.as_ref());
+    if (0..n).any(|i| lu.U()[(i, i)].abs() <= 1e-12 * scale || !lu.U()[(i, i)].is_finite()) {
+        return None;
+    }
+    let rhs = faer::Mat::from_fn(n, cols, |i, j| b[i * cols + j]);
+    let x = lu.solve(&rhs);
+    Some((0..n * cols).map(|k| x[(k / cols, k % cols)]).collect())
 }
 
 /// Determinant of the dense square `a` (row-major, n × n), by elimination.

@@ -76,6 +76,7 @@ mod linalg;
 mod recovery;
 mod relaxation;
 mod symmetry;
+mod work;
 mod worst;
 
 use std::sync::OnceLock;
@@ -125,6 +126,11 @@ pub struct CapacityOptions {
     pub max_nodes: usize,
     /// Which algorithm computes each direction (default [`CapacityMethod::Auto`]).
     pub method: CapacityMethod,
+    /// Largest estimated number of floating-point operations the whole computation
+    /// (setup, every direction's nodes) may spend, `None` for no limit (the default).
+    /// A step that would pass it is refused, and a search that passes it stops, with
+    /// [`MagneticsError::WorkLimit`].
+    pub max_work: Option<f64>,
 }
 
 /// The algorithm of a capacity computation (see the module docs).
@@ -157,6 +163,7 @@ impl CapacityOptions {
             max_faces: 200_000,
             max_nodes: 20_000,
             method: CapacityMethod::Auto,
+            max_work: None,
         }
     }
 }
@@ -291,6 +298,8 @@ pub struct CapacityProblem {
     blocks: Option<blocks::Blocks>,
     /// The verified symmetries of the problem (identity excluded).
     symmetries: Vec<symmetry::Symmetry>,
+    /// The work spent so far against [`CapacityOptions::max_work`].
+    work: std::sync::Arc<work::WorkMeter>,
 }
 
 const FEAS_TOL: f64 = 1e-9;
@@ -340,8 +349,15 @@ impl CapacityProblem {
                 "two different force components",
             ));
         }
-        let bm = book_matrices(net, &Pose::default())?;
         let n_b = net.branches().len();
+        let meter = work::WorkMeter::new(options.max_work);
+        // The elimination of R for every coil column.
+        let setup = (n_b as f64).powi(3) * (2.0 / 3.0)
+            + 2.0 * (n_b as f64).powi(2) * (net.coils().len() + 1) as f64;
+        let what = || format!("the load capacity of this {n_b}-branch network");
+        meter.afford(setup, &what())?;
+        meter.charge(setup);
+        let bm = book_matrices(net, &Pose::default())?;
         let n_coils = net.coils().len();
         // Coupling C (coils × controls) and fixed part.
         let (coupling, fixed): (Mat<f64>, Vec<f64>) = match options.mode {
@@ -425,6 +441,12 @@ impl CapacityProblem {
         let n = rows.len();
         let bs = options.saturation;
         let t_c = Mat::from_fn(n, m, |i, j| t_full[(rows[i], j)]);
+        let svd = |rows: usize, cols: usize| {
+            let (a, b) = (rows.max(cols) as f64, rows.min(cols) as f64);
+            4.0 * a * b * b + 22.0 * b.powi(3)
+        };
+        meter.afford(svd(n, m), &what())?;
+        meter.charge(svd(n, m));
         let basis = column_space(&t_c)?;
         let r = basis.ncols();
         let u: Vec<f64> = (0..n * r).map(|k| basis[(k / r, k % r)]).collect();
@@ -463,6 +485,7 @@ impl CapacityProblem {
             faces: OnceLock::new(),
             blocks: None,
             symmetries: Vec::new(),
+            work: std::sync::Arc::new(meter),
         };
         if problem.force_scale() == 0.0 {
             return Err(MagneticsError::Topology(format!(
@@ -495,8 +518,16 @@ impl CapacityProblem {
                 ));
             }
         } else {
+            // Grouping the rows, the null space of the block directions (an SVD of r × q
+            // at most) and the elimination of their Gram matrix.
+            let grouping = svd(n, r) + (r as f64).powi(3) + 2.0 * (n * r * r) as f64;
+            problem.work.afford(grouping, &what())?;
+            problem.work.charge(grouping);
             problem.blocks = Some(blocks::Blocks::new(&problem)?);
         }
+        let detection = symmetry::cost(n, r);
+        problem.work.afford(detection, &what())?;
+        problem.work.charge(detection);
         problem.symmetries = symmetry::symmetries(&problem);
         Ok(problem)
     }
@@ -594,6 +625,14 @@ impl CapacityProblem {
         }
         // One direction of each orbit of the problem's symmetries is solved; the others
         // are its images (same capacity and certificate, permuted pattern).
+        if let Some(blocks) = &self.blocks {
+            // At least one root relaxation per orbit of directions.
+            let orbits = directions.div_ceil(self.symmetries.len() + 1);
+            self.work.afford(
+                orbits as f64 * work::node_cost(blocks.q(), blocks.k),
+                &self.work_subject(Some(directions)),
+            )?;
+        }
         let tau = 2.0 * std::f64::consts::PI;
         let step = tau / directions as f64;
         let mut solved: Vec<Option<DirectionCapacity>> = vec![None; directions];
@@ -632,6 +671,18 @@ impl CapacityProblem {
         polar.worst = Some(worst);
         polar.solved = count;
         Ok(polar)
+    }
+
+    /// The computation named in a work-limit error.
+    fn work_subject(&self, directions: Option<usize>) -> String {
+        let size = match &self.blocks {
+            Some(b) => format!("{} flux blocks tied by {} equalities", b.q(), b.k),
+            None => format!("{} branches", self.n()),
+        };
+        match directions {
+            Some(d) => format!("the load capacity of this network ({size}) in {d} directions"),
+            None => format!("the load capacity of this network ({size})"),
+        }
     }
 
     /// Summarizes direction results into a polar curve.

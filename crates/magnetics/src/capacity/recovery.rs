@@ -121,6 +121,12 @@ impl Blocks {
     pub(super) fn complete(&self, d: &Direction, zeta: &mut [f64], flats: &[usize]) -> bool {
         let q = self.q();
         let m = flats.len();
+        let (mf, kf) = (m as f64, self.k as f64);
+        self.work.charge(
+            2.0 * mf * kf * kf
+                + 2.0 * mf * mf * (kf + NULL_DIRECTIONS as f64)
+                + 100.0 * (q as f64 + mf),
+        );
         let mut base = zeta.to_vec();
         for &f in flats {
             base[f] = 0.0;
@@ -239,6 +245,8 @@ impl Blocks {
             let mut res = vec![0.0; dim];
             let mut jac = vec![0.0; dim * dim];
             for _ in 0..NEWTON_ITERATIONS {
+                self.work
+                    .charge((dim * dim) as f64 * (dim as f64 / 1.5 + q as f64));
                 res.iter_mut().for_each(|x| *x = 0.0);
                 jac.iter_mut().for_each(|x| *x = 0.0);
                 for (row, &j) in free.iter().enumerate() {
