@@ -2,11 +2,12 @@
 //!
 //! A grid of directions only brackets the minimum of the capacity over the direction.
 //! Each grid local minimum within [`MARGIN`] of the smallest (at most [`CANDIDATES`] of
-//! them) is refined by golden-section search over its two neighbouring grid intervals,
-//! every evaluation a certified direction; the smallest capacity found is the worst
-//! direction. The capacity is continuous in the direction and unimodal between
-//! neighbouring points of a fine enough grid (a kink at an on-pole or bisector direction
-//! is fine for golden section); refinement stops at [`ANGLE_TOL`]. Minima that are
+//! them) is refined by Brent's method (parabolic steps, golden-section steps where a
+//! parabola does not help) over its two neighbouring grid intervals, every evaluation a
+//! certified direction; the smallest capacity found is the worst direction. The capacity
+//! is continuous in the direction and unimodal between neighbouring points of a fine
+//! enough grid (a kink at an on-pole or bisector direction falls back to golden
+//! section); refinement stops at [`ANGLE_TOL`]. Minima that are
 //! images of each other under a symmetry of the problem are refined once.
 
 use std::f64::consts::PI;
@@ -26,7 +27,7 @@ const ANGLE_TOL: f64 = 1e-9;
 impl CapacityProblem {
     /// The worst direction near the minima of `grid` (equally spaced directions from 0
     /// round the full circle, as [`CapacityProblem::polar`] computes them), by
-    /// golden-section search of the certified capacity between grid neighbours. Returns
+    /// Brent minimization of the certified capacity between grid neighbours. Returns
     /// the grid's own minimum when the grid has fewer than three directions.
     pub fn refine_worst(&self, grid: &[DirectionCapacity]) -> Result<DirectionCapacity> {
         let n = grid.len();
@@ -45,7 +46,7 @@ impl CapacityProblem {
     }
 
     /// The worst direction in `[from, to]` (rad, `from < to`): `samples` (>= 3) equally
-    /// spaced directions including both ends, then golden-section refinement of the grid
+    /// spaced directions including both ends, then Brent refinement of the grid
     /// minima as in [`CapacityProblem::refine_worst`]. Use it on the fundamental domain
     /// of a stator's symmetry group.
     pub fn worst_between(&self, from: f64, to: f64, samples: usize) -> Result<DirectionCapacity> {
@@ -65,7 +66,7 @@ impl CapacityProblem {
         self.refine(&grid, step, neighbours)
     }
 
-    /// Golden-section refinement of the grid minima; `neighbours(i)` are the grid
+    /// Brent refinement of the grid minima; `neighbours(i)` are the grid
     /// neighbours of point `i` (the bracket is the grid point ± one `step`, clipped to the
     /// neighbours' directions at the ends of an open grid).
     fn refine(
@@ -126,32 +127,10 @@ impl CapacityProblem {
         }
         kept.truncate(CANDIDATES);
         let mut best = min.clone();
-        let g = (5.0_f64.sqrt() - 1.0) / 2.0;
-        for (a0, c0) in kept {
-            let (mut a, mut c) = (a0, c0);
-            let mut x1 = c - g * (c - a);
-            let mut x2 = a + g * (c - a);
-            let mut f1 = self.direction(x1)?;
-            let mut f2 = self.direction(x2)?;
-            while c - a > ANGLE_TOL {
-                if f1.capacity <= f2.capacity {
-                    c = x2;
-                    x2 = x1;
-                    f2 = f1;
-                    x1 = c - g * (c - a);
-                    f1 = self.direction(x1)?;
-                } else {
-                    a = x1;
-                    x1 = x2;
-                    f1 = f2;
-                    x2 = a + g * (c - a);
-                    f2 = self.direction(x2)?;
-                }
-            }
-            for f in [f1, f2] {
-                if f.capacity < best.capacity {
-                    best = f;
-                }
+        for (a, c) in kept {
+            let found = brent_minimum(a, c, |theta| self.direction(theta))?;
+            if found.capacity < best.capacity {
+                best = found;
             }
         }
         // The smallest of many values, each certified to the tolerance, leans low:
@@ -162,5 +141,85 @@ impl CapacityProblem {
             best = precise;
         }
         Ok(best)
+    }
+}
+
+/// The smallest capacity on `[a, c]` by Brent's method: parabolic interpolation through
+/// the three best points where it stays inside the bracket and shrinks it fast enough,
+/// a golden-section step otherwise (so a kink costs no more than golden section, and a
+/// smooth minimum converges superlinearly). Stops when the bracket is [`ANGLE_TOL`]
+/// wide; returns the best evaluated direction.
+fn brent_minimum(
+    mut a: f64,
+    mut c: f64,
+    mut eval: impl FnMut(f64) -> Result<DirectionCapacity>,
+) -> Result<DirectionCapacity> {
+    const GOLDEN: f64 = 0.381_966_011_250_105_1; // (3 - sqrt 5) / 2
+    let tol = 0.25 * ANGLE_TOL;
+    let mut x = a + GOLDEN * (c - a);
+    let mut best = eval(x)?;
+    let (mut w, mut v) = (x, x);
+    let (mut fx, mut fw, mut fv) = (best.capacity, best.capacity, best.capacity);
+    // The last step and the one before it (a parabolic step must beat half of that).
+    let (mut step, mut previous) = (0.0_f64, 0.0_f64);
+    loop {
+        let mid = 0.5 * (a + c);
+        if (x - mid).abs() <= 2.0 * tol - 0.5 * (c - a) {
+            return Ok(best);
+        }
+        let mut parabolic = false;
+        if previous.abs() > tol {
+            let r = (x - w) * (fx - fv);
+            let q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            let mut q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            if p.abs() < (0.5 * q * previous).abs() && p > q * (a - x) && p < q * (c - x) {
+                previous = step;
+                step = p / q;
+                let u = x + step;
+                if u - a < 2.0 * tol || c - u < 2.0 * tol {
+                    step = tol.copysign(mid - x);
+                }
+                parabolic = true;
+            }
+        }
+        if !parabolic {
+            previous = if x >= mid { a - x } else { c - x };
+            step = GOLDEN * previous;
+        }
+        let u = if step.abs() >= tol {
+            x + step
+        } else {
+            x + tol.copysign(step)
+        };
+        let found = eval(u)?;
+        let fu = found.capacity;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                c = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+            best = found;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                c = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
     }
 }
