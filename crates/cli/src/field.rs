@@ -43,11 +43,15 @@ pub fn run(args: &FieldArgs) -> Result<(), CliError> {
         None => model.linear_model(0.0)?.equilibrium_currents,
     };
     let point_error = |e: LevitationError| match e {
-        LevitationError::OnWire { .. }
-        | LevitationError::InsideWinding { .. }
-        | LevitationError::NonFinitePoint { .. } => CliError::argument(
+        LevitationError::OnWire { .. } | LevitationError::InsideWinding { .. } => {
+            CliError::argument(
+                format!("--points {}: {e}", args.points.display()),
+                "keep every point outside the coil windings",
+            )
+        }
+        LevitationError::NonFinitePoint { .. } => CliError::argument(
             format!("--points {}: {e}", args.points.display()),
-            "keep every point outside the coil windings",
+            "give the points in metres, every coordinate within 1e9 m",
         ),
         other => CliError::Levitation(other),
     };

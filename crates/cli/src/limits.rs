@@ -263,6 +263,16 @@ impl Demand {
         self
     }
 
+    /// Adds the memory of a plot of `points` points (drawn as `curves` curves) when
+    /// `plotted`: each point is held in the panel's axis coordinates and again, clipped,
+    /// before the lines are thinned to the plot's resolution.
+    pub fn plots(mut self, plotted: bool, points: f64, curves: f64) -> Self {
+        if plotted {
+            self.bytes += points * curves * PLOTTED_POINT;
+        }
+        self
+    }
+
     /// Adds the work it asks for.
     pub fn work(mut self, work: Work) -> Self {
         self.work = Some(work);
@@ -394,6 +404,11 @@ pub fn describe_count(n: f64) -> String {
 
 /// Bytes of one number written as text (JSON, CSV or a table cell).
 const TEXT_NUMBER: f64 = 24.0;
+
+/// Bytes of one plotted point: an optional pair in axis coordinates (24) and its
+/// clipped copy (16), with the allocator's slack (measured: 110 bytes per frequency
+/// of a Bode plot's two panels).
+const PLOTTED_POINT: f64 = 56.0;
 
 /// Bytes of one number printed on stdout with its separator and indentation (pretty
 /// JSON puts each on its own indented line: 25 to 29 bytes; a table cell is shorter).

@@ -84,11 +84,24 @@ pub struct CapacityFactor {
 /// Grid points of the symmetry domain before the continuous refinement.
 const DOMAIN_SAMPLES: usize = 9;
 
+/// The most poles of a stator that sizing and the capacity factor accept. Radial
+/// bearings have 3 to a few dozen poles; 200 (0.3 s to size) is far beyond any built,
+/// while a mistyped 1000 ran the certified capacity search for minutes.
+pub const MAX_POLES: usize = 200;
+
 /// The capacity factor `α(n)` (worst-direction limiting capacity over `A_g B_sat²/μ0`).
 ///
-/// `n_poles` must be at least 3 (independent) or an even number at least 4 (horseshoe).
+/// `n_poles` must be from 3 (independent) or an even number from 4 (horseshoe) to
+/// [`MAX_POLES`].
 pub fn capacity_factor(n_poles: usize, arrangement: CoilArrangement) -> Result<CapacityFactor> {
     let n = n_poles as f64;
+    if n_poles > MAX_POLES {
+        return Err(DesignError::InvalidParameter {
+            field: "n_poles",
+            value: n,
+            valid: "at most 200 poles",
+        });
+    }
     let (from, to) = match arrangement {
         CoilArrangement::Independent => {
             if n_poles < 3 {

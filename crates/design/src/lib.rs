@@ -29,9 +29,9 @@ pub use amplifier::{
     Amplifier, AmplifierCatalog, AmplifierChoice, AmplifierMatch, select_amplifier,
 };
 pub use capacity::{
-    CapacityFactor, CoilArrangement, SpecificCapacityRow, SpecificCapacityTable, capacity_factor,
-    pole_area_ratio, required_journal_area, specific_capacity, specific_capacity_limit,
-    specific_capacity_table, table_2_3,
+    CapacityFactor, CoilArrangement, MAX_POLES, SpecificCapacityRow, SpecificCapacityTable,
+    capacity_factor, pole_area_ratio, required_journal_area, specific_capacity,
+    specific_capacity_limit, specific_capacity_table, table_2_3,
 };
 pub use coil::{
     BiasCoilSizing, BiasScaling, CoilFactors, CoilLimits, CoilSizing, CoilSizingCase, LoadCase,

@@ -12,6 +12,11 @@ use crate::filament::{
 use crate::jet::{Jet2, Real};
 use crate::quadrature::{bernstein, cached_gauss_legendre, gauss_legendre, nodes_for};
 
+/// The largest field-point coordinate, m (farther than the Moon). The field there is
+/// below 1e-30 T for any coil of this crate, while the squares of a coordinate near
+/// 1e308 overflow and made the field NaN.
+pub const MAX_COORDINATE: f64 = 1e9;
+
 /// Default relative accuracy of the winding-section quadrature.
 pub const DEFAULT_QUADRATURE_TOLERANCE: f64 = 1e-12;
 /// Largest Gauss-Legendre node count per direction of a thick winding.
@@ -372,7 +377,7 @@ impl Coil {
     }
 
     fn check_point(&self, point: [f64; 3]) -> Result<(), LevitationError> {
-        if point.iter().all(|c| c.is_finite()) {
+        if point.iter().all(|c| c.abs() <= MAX_COORDINATE) {
             Ok(())
         } else {
             Err(LevitationError::NonFinitePoint {

@@ -28,9 +28,10 @@ pub enum LevitationError {
         /// What is wrong with it.
         reason: String,
     },
-    /// A field point is not finite.
+    /// A field point is not finite, or is farther from the origin than
+    /// [`crate::MAX_COORDINATE`] in some coordinate.
     #[error(
-        "{owner}: field point {point:?} m is not finite; every coordinate must be a finite number"
+        "{owner}: field point {point:?} m is not finite or is beyond 1e9 m; every coordinate must be a finite number from -1e9 to 1e9 m"
     )]
     NonFinitePoint {
         /// The coil or array asked for the field.

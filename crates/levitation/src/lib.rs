@@ -62,7 +62,9 @@ mod quadrature;
 pub mod simulate;
 
 pub use array::{CoilArray, CoilDesign, Ring};
-pub use coil::{Coil, DEFAULT_QUADRATURE_TOLERANCE, MAX_QUADRATURE_NODES, Pose, Winding};
+pub use coil::{
+    Coil, DEFAULT_QUADRATURE_TOLERANCE, MAX_COORDINATE, MAX_QUADRATURE_NODES, Pose, Winding,
+};
 pub use control::{
     LqrDesign, LqrWeights, OpenLoopAnalysis, OpenLoopMode, design_lqr, open_loop_analysis,
 };

@@ -169,6 +169,13 @@ fn points_on_the_wire_inside_a_winding_or_non_finite_are_errors() {
         c.field_per_ampere([f64::NAN, 0.0, 0.0]),
         Err(LevitationError::NonFinitePoint { .. })
     ));
+    // A finite point so far away that its squared distance overflows (the field was NaN).
+    for far in [-1e308, 2e9] {
+        assert!(matches!(
+            a.field_per_ampere([-0.061, far, 0.0986]),
+            Err(LevitationError::NonFinitePoint { .. })
+        ));
+    }
 }
 
 #[test]

@@ -30,6 +30,7 @@ impl Balancing {
 }
 
 /// Balances a square matrix (no permutations, radix 2, 1-norms as in Parlett and Reinsch).
+/// Rows and columns with a non-finite norm are left as they are.
 ///
 /// Cost: O(n^2) per sweep; a handful of sweeps in practice.
 pub fn balance(a: &Mat<f64>) -> Balancing {
@@ -49,7 +50,10 @@ pub fn balance(a: &Mat<f64>) -> Balancing {
                     r += m[(i, j)].abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
+            // A zero row or column needs no scaling; an infinite or NaN norm has no
+            // power of two that balances it (the scaling loops below would never end),
+            // and the eigensolver refuses the matrix anyway.
+            if c == 0.0 || r == 0.0 || !c.is_finite() || !r.is_finite() {
                 continue;
             }
             let sum = c + r;
@@ -93,6 +97,21 @@ pub fn balance_state_space(sys: &StateSpace) -> Result<(StateSpace, Balancing)> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A matrix with an infinite entry (a rotor spun at 1e308 rad/s) used to loop for
+    /// ever in the power-of-two search; it is returned unscaled where its norms are not
+    /// finite, and the eigensolver then refuses it.
+    #[test]
+    fn non_finite_entries_end_the_balancing_and_the_eigensolver_refuses_them() {
+        for bad in [f64::INFINITY, f64::NAN] {
+            let a = Mat::from_fn(3, 3, |i, j| {
+                [[1.0, bad, 0.0], [1.0, 2.0, 1e4], [0.0, 1e-4, 3.0]][i][j]
+            });
+            let bal = balance(&a);
+            assert_eq!(bal.scale.len(), 3);
+            assert!(crate::eigen::eigenvalues(&a).is_err());
+        }
+    }
 
     #[test]
     fn balancing_is_an_exact_similarity_and_evens_norms() {

@@ -7,6 +7,11 @@
 use crate::error::{MagneticsError, Result};
 use crate::material::Material;
 
+/// The most turns a coil may have. Real AMB coils have tens to a few thousand; a
+/// million-fold margin keeps `N²` inductances and `N I` forces far from overflow (a
+/// coil of 1e300 turns made the current gain and the inductance infinite).
+pub const MAX_TURNS: f64 = 1e7;
+
 /// Index of a node.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
@@ -225,6 +230,14 @@ impl MagneticNetwork {
     ) -> Result<CoilId> {
         let name = name.into();
         positive(&name, "turns", turns)?;
+        if turns > MAX_TURNS {
+            return Err(MagneticsError::InvalidParameter {
+                element: format!("coil {name}"),
+                quantity: "turns",
+                value: turns,
+                valid: format!("at most {MAX_TURNS:e} turns"),
+            });
+        }
         if links.is_empty() {
             return Err(MagneticsError::Topology(format!(
                 "coil {name} links no branch"

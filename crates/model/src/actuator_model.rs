@@ -513,7 +513,23 @@ fn positive_with(
 ) -> Option<f64> {
     let path = table.key_path(key);
     let v = cx.quantity(node, &path, dim)?;
-    if v > 0.0 {
+    if key == "turns" && v > ambkit_magnetics::MAX_TURNS {
+        cx.push(
+            Issue::new(
+                IssueKind::OutOfRange,
+                format!(
+                    "`{path}` is {v:e} turns, more than the {:e} of any coil",
+                    ambkit_magnetics::MAX_TURNS
+                ),
+            )
+            .at(node.span(), "too many turns")
+            .key(path)
+            .help(format!(
+                "give the turns of one coil, e.g. {key} = {example}"
+            )),
+        );
+        None
+    } else if v > 0.0 {
         Some(v)
     } else {
         cx.push(

@@ -547,13 +547,16 @@ const ROUNDINGS: &[(&str, TurnsRounding)] = &[
 /// A whole number of poles, at least 3.
 fn poles(cx: &mut Context<'_>, node: &Node<'_>, path: &str) -> Option<usize> {
     let v = cx.number(node, path)?;
-    if v.fract() == 0.0 && (3.0..=1000.0).contains(&v) {
+    if v.fract() == 0.0 && (3.0..=ambkit_design::MAX_POLES as f64).contains(&v) {
         Some(v as usize)
     } else {
         cx.push(out_of_range(
             node,
             path,
-            "a whole number of poles from 3 to 1000",
+            &format!(
+                "a whole number of poles from 3 to {}",
+                ambkit_design::MAX_POLES
+            ),
         ));
         None
     }

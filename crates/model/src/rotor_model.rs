@@ -398,12 +398,12 @@ fn read_system(cx: &mut Context<'_>, top: &Table<'_, '_>) -> Option<SystemOption
     let mut ok = true;
     if let Some(n) = t.get("speed") {
         match cx.quantity(n, &t.key_path("speed"), Dimension::ANGULAR_VELOCITY) {
-            Some(v) if v >= 0.0 => out.speed = v,
+            Some(v) if (0.0..=ambkit_rotor::MAX_SPEED).contains(&v) => out.speed = v,
             Some(_) => {
                 cx.push(out_of_range(
                     n,
                     &t.key_path("speed"),
-                    "the speed must be >= 0 rpm",
+                    "the speed must be from 0 to 1e7 rad/s (about 95 million rpm)",
                 ));
                 ok = false;
             }

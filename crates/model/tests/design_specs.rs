@@ -84,11 +84,13 @@ fn catalogs_inline_and_all_amplifiers() {
 
 #[test]
 fn bad_specs_name_line_field_and_range() {
-    let e = err(&format!("{REQ}[choices]\npoles = 2\n"));
-    assert!(
-        e.contains("choices.poles") && e.contains("from 3 to 1000"),
-        "{e}"
-    );
+    for poles in [2, 1000] {
+        let e = err(&format!("{REQ}[choices]\npoles = {poles}\n"));
+        assert!(
+            e.contains("choices.poles") && e.contains("from 3 to 200"),
+            "{e}"
+        );
+    }
     let e = err(&format!(
         "{REQ}[choices]\npoles = 7\ncoils = \"horseshoe\"\n"
     ));

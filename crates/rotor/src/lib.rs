@@ -88,7 +88,7 @@ pub use modal::{
 };
 pub use num_complex::Complex64;
 pub use reduction::{ModalReductionOptions, ReducedRotor, modal_reduction, receptance};
-pub use rotor::{MAX_SHAFT_ELEMENTS, Rotor, RotorBuilder, RotorMatrices};
+pub use rotor::{MAX_SHAFT_ELEMENTS, MAX_SPEED, Rotor, RotorBuilder, RotorMatrices};
 pub use shaft::{RayleighDamping, ShaftElement, ShearCoefficient};
 pub use unbalance::{
     ClosedLoopUnbalanceOptions, Direction, Gyroscopics, Probe, ProbeResponse, Unbalance,

@@ -30,6 +30,13 @@ pub struct Rotor {
 /// any analysis can refuse it.
 pub const MAX_SHAFT_ELEMENTS: usize = 100_000;
 
+/// The fastest spin speed an analysis accepts, rad/s (about 95 million rpm). No rotor
+/// survives it (a 1 mm journal would run at 10 km/s, five times the burst speed of
+/// the strongest steels), while a speed of 1e308 rad/s overflows the gyroscopic terms
+/// and 1e12 rad/s leaves the damping below the eigensolver's rounding, so that a
+/// stability verdict would be noise.
+pub const MAX_SPEED: f64 = 1e7;
+
 /// Collects the elements of a [`Rotor`].
 #[derive(Debug, Default)]
 pub struct RotorBuilder {

@@ -52,7 +52,11 @@ pub fn run(args: &CapacityTableArgs) -> Result<(), CliError> {
     let legs = list(
         "--legs",
         &args.legs,
-        |s| s.parse::<usize>().ok().filter(|n| (3..=200).contains(n)),
+        |s| {
+            s.parse::<usize>()
+                .ok()
+                .filter(|n| (3..=ambkit_design::MAX_POLES).contains(n))
+        },
         "list leg counts from 3 to 200, e.g. --legs 3,4,6,8,12",
     )?;
     let ratios = list(

@@ -119,9 +119,9 @@ pub fn speed_arg(flag: &str, text: &str) -> Result<f64, CliError> {
         Err(_) => parse_quantity(t, Dimension::ANGULAR_VELOCITY).map_err(|e| e.to_string()),
     };
     match value {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(v) if (0.0..=ambkit_rotor::MAX_SPEED).contains(&v) => Ok(v),
         Ok(_) => Err(CliError::argument(
-            format!("{flag} {text:?} must be a finite speed >= 0"),
+            format!("{flag} {text:?} must be a speed from 0 to 1e7 rad/s (about 95 million rpm)"),
             "for example 12000 (rpm) or \"1000 rad/s\"",
         )),
         Err(e) => Err(CliError::argument(
@@ -158,6 +158,12 @@ pub fn range_arg(
         None => (text, points),
     };
     let (a, b) = crate::quantity::range_ends(flag, body, dim, bare)?;
+    if dim == Dimension::ANGULAR_VELOCITY && a.abs().max(b.abs()) > ambkit_rotor::MAX_SPEED {
+        return Err(CliError::argument(
+            format!("{flag} {text:?}: the speeds must be at most 1e7 rad/s (about 95 million rpm)"),
+            format!("write {flag} \"a..b\" within that, e.g. {flag} \"0..20000rpm\""),
+        ));
+    }
     Ok((a, b, count))
 }
 
@@ -413,6 +419,19 @@ mod tests {
         }
         assert!((speed_arg("--speed", "12000").unwrap() - 12000.0 * rpm).abs() < 1e-9);
         assert!(speed_arg("--speed", "-1").is_err());
+        // Beyond any rotor (and beyond the gyroscopic terms' range at 1e308).
+        assert!(speed_arg("--speed", "1e308 rad/s").is_err());
+        assert!(speed_arg("--speed", "1e7 rad/s").is_ok());
+        assert!(
+            range_arg(
+                "--speeds",
+                "0..1e8 rad/s",
+                Dimension::ANGULAR_VELOCITY,
+                Bare::RPM,
+                41
+            )
+            .is_err()
+        );
         assert_eq!(linspace(0.0, 1.0, 3), vec![0.0, 0.5, 1.0]);
     }
 }

@@ -596,7 +596,9 @@ fn draw_panel<'b>(
     for (index, (series, points)) in plot.series.iter().zip(&panel.points).enumerate() {
         let color = rgb(series.color.unwrap_or_else(|| Color::series(index)));
         if series.line {
+            let (width, _) = chart.plotting_area().dim_in_pixel();
             for line in clip_polyline(points, &bounds) {
+                let line = decimate(line, &bounds, width);
                 chart.draw_series(LineSeries::new(line, color.stroke_width(2)))?;
             }
         }
@@ -869,6 +871,53 @@ pub(super) fn clip_polyline(
     lines
 }
 
+/// Columns per pixel of the plotting area in [`decimate`].
+const COLUMNS_PER_PIXEL: f64 = 2.0;
+
+/// A polyline with more points than its plot has half-pixel columns, thinned without
+/// a visible change: of each run of consecutive points in one column, the first, the
+/// lowest, the highest and the last are kept, in their order (a peak or a notch
+/// between samples stays drawn). A million-point response otherwise became a 160 MB
+/// SVG that no viewer opens.
+fn decimate(line: Vec<(f64, f64)>, bounds: &Bounds, width_px: u32) -> Vec<(f64, f64)> {
+    let columns = (f64::from(width_px.max(1)) * COLUMNS_PER_PIXEL).max(1.0);
+    if (line.len() as f64) <= 4.0 * columns || bounds.x_hi <= bounds.x_lo {
+        return line;
+    }
+    let scale = columns / (bounds.x_hi - bounds.x_lo);
+    let column = |x: f64| ((x - bounds.x_lo) * scale).floor();
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity((4.0 * columns) as usize + 4);
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let flush = |run: &mut Vec<(f64, f64)>, out: &mut Vec<(f64, f64)>| {
+        if run.len() <= 4 {
+            out.append(run);
+            return;
+        }
+        let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+        let (first, last) = (run[0], run[run.len() - 1]);
+        let lo = run.iter().enumerate().min_by(|a, b| by_y(&a.1, &b.1));
+        let hi = run.iter().enumerate().max_by(|a, b| by_y(&a.1, &b.1));
+        let mut keep = vec![(0, first), (run.len() - 1, last)];
+        keep.extend(lo.map(|(i, p)| (i, *p)));
+        keep.extend(hi.map(|(i, p)| (i, *p)));
+        keep.sort_by_key(|(i, _)| *i);
+        keep.dedup_by_key(|(i, _)| *i);
+        out.extend(keep.into_iter().map(|(_, p)| p));
+        run.clear();
+    };
+    let mut current = f64::NAN;
+    for p in line {
+        let c = column(p.0);
+        if c != current {
+            flush(&mut run, &mut out);
+            current = c;
+        }
+        run.push(p);
+    }
+    flush(&mut run, &mut out);
+    out
+}
+
 /// Valid points whose neighbours are both missing.
 fn isolated(points: &[Option<(f64, f64)>]) -> Vec<(f64, f64)> {
     (0..points.len())
@@ -899,6 +948,33 @@ mod tests {
         )
         .unwrap();
         assert_eq!(negative, (-1.1, 1.1));
+    }
+
+    #[test]
+    fn decimation_keeps_the_ends_and_extremes_of_every_column() {
+        let bounds = Bounds {
+            x_lo: 0.0,
+            x_hi: 1.0,
+            y_lo: -2.0,
+            y_hi: 2.0,
+        };
+        // 100 000 samples of a sine with one sharp spike, on a 100-pixel-wide plot.
+        let mut line: Vec<(f64, f64)> = (0..100_000)
+            .map(|i| {
+                let x = i as f64 / 99_999.0;
+                (x, (20.0 * x).sin())
+            })
+            .collect();
+        line[54_321].1 = 1.9;
+        let thin = decimate(line.clone(), &bounds, 100);
+        assert!(thin.len() <= 4 * 200, "{} points kept", thin.len());
+        assert_eq!(thin.first(), line.first());
+        assert_eq!(thin.last(), line.last());
+        assert!(thin.contains(&line[54_321]), "the spike is kept");
+        assert!(thin.windows(2).all(|w| w[0].0 <= w[1].0), "order is kept");
+        // A short line is untouched.
+        let short: Vec<(f64, f64)> = line.iter().step_by(1000).copied().collect();
+        assert_eq!(decimate(short.clone(), &bounds, 100), short);
     }
 
     #[test]
