@@ -25,7 +25,18 @@ use crate::args::LgmssCommand;
 use crate::args::{ActuatorCommand, CapacityCommand, Cli, Command, LtiCommand};
 use crate::error::CliError;
 
+/// The system allocator with a count of the bytes it holds, so that the domain crates'
+/// memory checks refuse a request that would take the whole process past the memory
+/// cap, not only one larger than the cap by itself.
+#[global_allocator]
+static ALLOCATOR: cap::Cap<std::alloc::System> = cap::Cap::new(std::alloc::System, usize::MAX);
+
+fn live_bytes() -> u64 {
+    ALLOCATOR.allocated() as u64
+}
+
 fn main() -> ExitCode {
+    ambkit_lti::memory::count_live_bytes(live_bytes);
     // The sequential faer kernels are faster than its 2-thread default on the small
     // shared machines ambkit runs on (measured; see the lti benches).
     faer::set_global_parallelism(faer::Par::Seq);

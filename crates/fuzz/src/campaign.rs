@@ -241,7 +241,7 @@ pub fn draw(
 /// Runs one case; returns its exit status, wall time and failures.
 pub fn run_case(cfg: &Config, c: &Case) -> (Status, Duration, Vec<Failure>) {
     let m = c.materialize(&cfg.examples);
-    let (out, f) = regress::run_materialized(
+    let (out, mut f) = regress::run_materialized(
         &cfg.bin,
         &m,
         &c.command,
@@ -250,6 +250,12 @@ pub fn run_case(cfg: &Config, c: &Case) -> (Status, Duration, Vec<Failure>) {
         &cfg.work,
         None,
     );
+    // An option drawn valid but expensive (10 million points, a duration 1e4 times the
+    // typical) may rightly run past the time cap within the size policy: its time cap
+    // is counted as an outcome, not a failure. Every other input must finish in time.
+    if c.expensive() {
+        f.retain(|failure| failure.oracle != "time-cap");
+    }
     (out.status, out.elapsed, f)
 }
 

@@ -256,6 +256,7 @@ pub fn generate(examples: &Examples, seed: u64, index: u64, profile: Profile) ->
             value: Some(Value {
                 text: "2x2x4".into(),
                 setup: Vec::new(),
+                expensive: false,
             }),
             output: false,
         });
@@ -403,6 +404,13 @@ fn has_nonfinite_token(s: &str) -> bool {
 }
 
 impl Case {
+    /// Whether an option value was drawn valid but expensive ([`Value::expensive`]).
+    pub fn expensive(&self) -> bool {
+        self.args
+            .iter()
+            .any(|a| a.value.as_ref().is_some_and(|v| v.expensive))
+    }
+
     /// The files and argv of this case.
     pub fn materialize(&self, examples: &Examples) -> Materialized {
         let mut m = Materialized::default();

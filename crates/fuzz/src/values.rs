@@ -38,6 +38,10 @@ pub struct Value {
     pub text: String,
     /// What it needs in the run directory.
     pub setup: Vec<Setup>,
+    /// Drawn from the full profile's valid-but-expensive values (a count of
+    /// [`LARGE_COUNTS`], a number up to 1e4 times its option's typical range): the
+    /// command may rightly run longer than the time cap, within the size policy.
+    pub expensive: bool,
 }
 
 impl Value {
@@ -45,8 +49,20 @@ impl Value {
         Value {
             text: text.into(),
             setup: Vec::new(),
+            expensive: false,
         }
     }
+}
+
+thread_local! {
+    /// Set by a draw from an expensive pool since [`value`] started.
+    static DREW_EXPENSIVE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Marks the value being drawn as valid but expensive, and returns it.
+fn expensive<T>(drawn: T) -> T {
+    DREW_EXPENSIVE.with(|e| e.set(true));
+    drawn
 }
 
 /// Special number spellings: each must be rejected or handled, never printed back as
@@ -182,7 +198,7 @@ fn count_value(
         0..=4 => rng.random_range(lo..=hi_used.max(lo)).to_string(),
         5 => pick(rng, &["0", "1", "2", "3"]).to_string(),
         6 => pick(rng, HUGE_COUNTS).to_string(),
-        7 if profile == Profile::Full => pick(rng, LARGE_COUNTS).to_string(),
+        7 if profile == Profile::Full => expensive(pick(rng, LARGE_COUNTS).to_string()),
         _ => pick(
             rng,
             &[
@@ -208,7 +224,7 @@ fn float_value(
     match rng.random_range(0..10) {
         0..=4 => rand_num(rng, lo, hi_used),
         5..=7 => pick(rng, SPECIAL_NUMBERS).to_string(),
-        8 if profile == Profile::Full => rand_num(rng, hi, hi * 1e4),
+        8 if profile == Profile::Full => expensive(rand_num(rng, hi, hi * 1e4)),
         _ => pick(rng, &["", "1 s", "abc", "1e", "0.5ms", "1,5"]).to_string(),
     }
 }
@@ -322,7 +338,7 @@ fn list_value(rng: &mut Xoshiro256PlusPlus, item: ListItem, profile: Profile) ->
         match item {
             ListItem::Legs => {
                 if rng.random_bool(0.1) && profile == Profile::Full {
-                    pick(rng, &["1000", "100000", "1000000"]).to_string()
+                    expensive(pick(rng, &["1000", "100000", "1000000"]).to_string())
                 } else {
                     rng.random_range(1..=if profile == Profile::Quick { 8 } else { 24 })
                         .to_string()
@@ -496,7 +512,7 @@ fn quadrature(rng: &mut Xoshiro256PlusPlus, profile: Profile) -> String {
         )
         .to_string(),
         _ if profile == Profile::Full => {
-            pick(rng, &["64x64x64", "200x20x20", "1000x10x10"]).to_string()
+            expensive(pick(rng, &["64x64x64", "200x20x20", "1000x10x10"]).to_string())
         }
         _ => "2x2x4".to_string(),
     }
@@ -570,6 +586,7 @@ pub fn out_path(rng: &mut Xoshiro256PlusPlus, ext: &str, model: &str, side: Opti
         19 => Value {
             text: "existing".into(),
             setup: vec![Setup::Dir("existing".into())],
+            expensive: false,
         },
         20 => Value::plain(format!("out.{ext}/")),
         21 => Value::plain(format!("{}.{ext}", "n".repeat(300))),
@@ -591,6 +608,7 @@ fn out_dir(rng: &mut Xoshiro256PlusPlus, model: &str) -> Value {
                 Setup::Dir("existing".into()),
                 Setup::File("existing/keep.txt".into(), b"keep\n".to_vec()),
             ],
+            expensive: false,
         },
         _ => Value::plain("n".repeat(300)),
     }
@@ -713,6 +731,7 @@ fn valid_value(rng: &mut Xoshiro256PlusPlus, kind: &ValueKind, profile: Profile)
             return Some(Value {
                 text: "points.csv".into(),
                 setup: vec![Setup::File("points.csv".into(), body.into_bytes())],
+                expensive: false,
             });
         }
         _ => return None,
@@ -722,6 +741,20 @@ fn valid_value(rng: &mut Xoshiro256PlusPlus, kind: &ValueKind, profile: Profile)
 
 /// A value for an option of kind `kind` (`valid`: only sensible values).
 pub fn value(
+    rng: &mut Xoshiro256PlusPlus,
+    kind: &ValueKind,
+    ex: Option<&Example>,
+    model_name: &str,
+    profile: Profile,
+    valid: bool,
+) -> Value {
+    DREW_EXPENSIVE.with(|e| e.set(false));
+    let mut v = draw(rng, kind, ex, model_name, profile, valid);
+    v.expensive = DREW_EXPENSIVE.with(|e| e.replace(false));
+    v
+}
+
+fn draw(
     rng: &mut Xoshiro256PlusPlus,
     kind: &ValueKind,
     ex: Option<&Example>,
@@ -822,6 +855,7 @@ pub fn value(
             _ => Value {
                 text: "points.csv".into(),
                 setup: vec![Setup::File("points.csv".into(), points_csv(rng, profile))],
+                expensive: false,
             },
         },
     }

@@ -73,6 +73,7 @@ pub fn series(first: &StateSpace, second: &StateSpace) -> Result<StateSpace> {
     }
     let (n1, n2) = (first.states(), second.states());
     let (m, p) = (first.inputs(), second.outputs());
+    check_combined("a series connection", n1 + n2, m, p)?;
     let mut a = Mat::zeros(n1 + n2, n1 + n2);
     place(&mut a, 0, 0, first.a());
     place(&mut a, n1, 0, &(second.b() * first.c()));
@@ -112,6 +113,7 @@ pub fn parallel(left: &StateSpace, right: &StateSpace) -> Result<StateSpace> {
     }
     let (n1, n2) = (left.states(), right.states());
     let (m, p) = (left.inputs(), left.outputs());
+    check_combined("a parallel connection", n1 + n2, m, p)?;
     let mut a = Mat::zeros(n1 + n2, n1 + n2);
     place(&mut a, 0, 0, left.a());
     place(&mut a, n1, n1, right.a());
@@ -461,4 +463,16 @@ impl Stack {
         let d = select * (&self.d * &vr);
         StateSpace::with_names(a, b, c, d, names, timebase)
     }
+}
+
+/// Refuses a combined system of `n` states, `m` inputs and `p` outputs whose
+/// matrices (and the products that fill them) would not fit beside what the process
+/// holds.
+fn check_combined(what: &str, n: usize, m: usize, p: usize) -> Result<()> {
+    use crate::memory::{check_memory, dense_bytes};
+    let bytes = dense_bytes(n, n)
+        .saturating_mul(2)
+        .saturating_add(dense_bytes(n, m))
+        .saturating_add(dense_bytes(p, n));
+    check_memory(format!("the {n}-state model of {what}"), bytes)
 }

@@ -34,6 +34,22 @@ pub const MEMORY_LIMIT: u64 = 8 << 30;
 /// The limit in force: [`MEMORY_LIMIT`] or what [`lower_memory_limit`] set.
 static LIMIT: AtomicU64 = AtomicU64::new(MEMORY_LIMIT);
 
+/// The front end's count of the bytes its process holds now, if it registered one.
+static LIVE: std::sync::OnceLock<fn() -> u64> = std::sync::OnceLock::new();
+
+/// Registers `probe`, the bytes the process holds right now (a counting global
+/// allocator's total): every later [`check_memory`] then refuses a request that would
+/// take the process past the limit, not only one larger than the limit by itself (a
+/// second 800 MB matrix beside a first one under a 1 GiB cap). The first probe stays.
+pub fn count_live_bytes(probe: fn() -> u64) {
+    let _ = LIVE.set(probe);
+}
+
+/// The bytes the process holds, by the registered probe (0 without one).
+pub fn live_bytes() -> u64 {
+    LIVE.get().map_or(0, |probe| probe())
+}
+
 /// Lowers the limit of every later check in this process to `bytes` (a front
 /// end's memory cap); a limit above the current one is ignored: the limit can
 /// only go down.
@@ -66,12 +82,13 @@ pub fn band_bytes(n: usize, kl: usize, ku: usize) -> u64 {
     dense_bytes(n, kl.saturating_mul(2).saturating_add(ku).saturating_add(1))
 }
 
-/// Ok when `bytes` is within [`memory_limit`]; otherwise [`LtiError::TooLarge`]
+/// Ok when `bytes`, beside what the process holds ([`live_bytes`]), is within
+/// [`memory_limit`]; otherwise [`LtiError::TooLarge`]
 /// naming `what` (e.g. `"the state matrix of a transfer function of order
 /// 200001"`) and the estimate.
 pub fn check_memory(what: impl Into<String>, bytes: u64) -> Result<()> {
     let limit = memory_limit();
-    if bytes <= limit {
+    if live_bytes().saturating_add(bytes) <= limit {
         Ok(())
     } else {
         Err(LtiError::TooLarge {

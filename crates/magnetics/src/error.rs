@@ -35,12 +35,12 @@ pub enum MagneticsError {
     Topology(String),
     /// The rotor pose closes (or inverts) an air gap.
     #[error(
-        "rotor pose closes air gap {gap}: length {length:.4e} m at this pose (nominal {nominal:.4e} m)"
+        "rotor pose closes air gap {gap}: length {length:.4e} m at this pose, below 1 nm (nominal {nominal:.4e} m)"
     )]
     GapClosed {
         /// The gap's name.
         gap: String,
-        /// Its length at the pose, m (<= 0).
+        /// Its length at the pose, m (below [`crate::MIN_GAP`]).
         length: f64,
         /// Its nominal length, m.
         nominal: f64,

@@ -35,8 +35,8 @@ pub use inductance::{
 pub use linearize::{LinearizedActuator, Sensitivities, linearize};
 pub use material::{BhCurve, MU0, Material, MaterialPreset};
 pub use network::{
-    AirGap, Branch, BranchId, BranchKind, Coil, CoilId, IronPath, MAX_TURNS, MagneticNetwork,
-    NodeId, PermanentMagnet,
+    AirGap, Branch, BranchId, BranchKind, Coil, CoilId, IronPath, MAX_TURNS, MIN_GAP,
+    MagneticNetwork, NodeId, PermanentMagnet,
 };
 pub use pose::Pose;
 pub use solve::{FluxSolution, NewtonOptions, PreparedNetwork, solve_fluxes};

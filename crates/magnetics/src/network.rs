@@ -12,6 +12,11 @@ use crate::material::Material;
 /// coil of 1e300 turns made the current gain and the inductance infinite).
 pub const MAX_TURNS: f64 = 1e7;
 
+/// The shortest air gap, m (1 nm, below the roughness of any machined surface): a
+/// nominal gap below it is refused and a pose that leaves less is a closed gap. A gap of
+/// 1e-311 m made the reluctance subnormal and the current gain infinite.
+pub const MIN_GAP: f64 = 1e-9;
+
 /// Index of a node.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
@@ -150,6 +155,14 @@ impl MagneticNetwork {
         let name = name.into();
         positive(&name, "area", gap.area)?;
         positive(&name, "length", gap.length)?;
+        if gap.length < MIN_GAP {
+            return Err(MagneticsError::InvalidParameter {
+                element: name,
+                quantity: "length",
+                value: gap.length,
+                valid: format!("an air gap of at least {MIN_GAP:e} m (1 nm)"),
+            });
+        }
         let norm = gap.normal.iter().map(|c| c * c).sum::<f64>().sqrt();
         if (norm - 1.0).abs().is_nan() || (norm - 1.0).abs() > 1e-9 {
             return Err(MagneticsError::InvalidParameter {

@@ -290,7 +290,7 @@ impl PreparedNetwork {
                     area, nominal, gap, ..
                 } => {
                     let len = gap_length(gap, pose);
-                    if len.is_nan() || len <= 0.0 {
+                    if len.is_nan() || len < crate::network::MIN_GAP {
                         return Err(MagneticsError::GapClosed {
                             gap: self.names[b].clone(),
                             length: len,

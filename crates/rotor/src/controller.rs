@@ -311,9 +311,13 @@ impl AxisController {
     /// Errors: a law that is not SISO, continuous and proper.
     pub fn block(&self) -> Result<StateSpace> {
         let element = format!("controller {:?}", self.name);
-        let h = self.law.state_space().map_err(|e| RotorError::Component {
-            element: element.clone(),
-            problem: e.to_string(),
+        let h = self.law.state_space().map_err(|e| match e {
+            // Too large to build is a size, not a defect of the law: kept typed.
+            RotorError::Lti(ambkit_lti::LtiError::TooLarge { .. }) => e,
+            e => RotorError::Component {
+                element: element.clone(),
+                problem: e.to_string(),
+            },
         })?;
         if !h.is_siso() || h.timebase() != Timebase::Continuous {
             return Err(RotorError::Component {

@@ -140,11 +140,20 @@ pub(super) fn read_controllers(
                 law: law.clone(),
             };
             if let Err(e) = c.block() {
+                let too_large = matches!(
+                    e,
+                    ambkit_rotor::RotorError::Lti(ambkit_lti::LtiError::TooLarge { .. })
+                );
+                let help = if too_large {
+                    "lower the order of the law (the lengths of its factors' denominators)"
+                } else {
+                    "the law must be a proper continuous SISO transfer function (no more zeros than poles)"
+                };
                 cx.push(
                     Issue::new(IssueKind::System, e.to_string())
                         .at(t.span(), "this controller")
                         .key(t.path().to_string())
-                        .help("the law must be a proper continuous SISO transfer function (no more zeros than poles)"),
+                        .help(help),
                 );
                 ok = false;
                 break;
