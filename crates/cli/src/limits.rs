@@ -263,12 +263,13 @@ impl Demand {
         self
     }
 
-    /// Adds the memory of a plot of `points` points (drawn as `curves` curves) when
-    /// `plotted`: each point is held in the panel's axis coordinates and again, clipped,
-    /// before the lines are thinned to the plot's resolution.
-    pub fn plots(mut self, plotted: bool, points: f64, curves: f64) -> Self {
+    /// Adds the memory of a Bode plot of `points` frequencies and `channels` channels
+    /// when `plotted`: a curve per channel in each of its two panels (magnitude,
+    /// phase), each point held in axis coordinates and again, clipped, before the lines
+    /// are thinned to the plot's resolution.
+    pub fn bode_plot(mut self, plotted: bool, points: f64, channels: usize) -> Self {
         if plotted {
-            self.bytes += points * curves * PLOTTED_POINT;
+            self.bytes += points * 2.0 * channels.max(1) as f64 * PLOTTED_POINT;
         }
         self
     }

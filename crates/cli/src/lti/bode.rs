@@ -41,15 +41,13 @@ pub fn run(args: &BodeArgs) -> Result<(), CliError> {
     }
     let printed = args.common.json || !args.common.quiet;
     let channels = sys.inputs() * sys.outputs();
-    // Magnitude and phase panels, a curve per channel in each.
-    let curves = 2.0 * channels as f64;
     crate::limits::frequency_sweep(args.points, channels, sys.states(), printed)
-        .plots(args.plot.is_some(), args.points as f64, curves)
+        .bode_plot(args.plot.is_some(), args.points as f64, channels)
         .check()?;
     let omega = frequencies(args, &sys)?;
     // The grid has points added around lightly damped poles: its real size counts.
     crate::limits::frequency_grid(args.points, omega.len(), channels, sys.states(), printed)
-        .plots(args.plot.is_some(), omega.len() as f64, curves)
+        .bode_plot(args.plot.is_some(), omega.len() as f64, channels)
         .check()?;
     let method = match args.method {
         BodeMethod::Auto => FrequencyMethod::Auto,
